@@ -1,0 +1,69 @@
+#pragma once
+// Particle snapshots for ParaView and scripts.
+//
+// Each write() stores one HDF5 file `<run_dir>/snapshots/snapshot_NNNNNN.h5` (NNNNNN = the
+// snapshot index 0, 1, 2, ... zero-padded to six digits) holding, for N particles:
+//   position        N x 3 float64  [m]
+//   velocity        N x 3 float64  [m/s]
+//   density         N     float64  [kg/m^3]
+//   stress          N x 9 float64  [Pa] full row-major 3x3: xx xy xz yx yy yz zx zy zz.
+//                   Nine components, not six, because ParaView's two XDMF readers read
+//                   6-component tensors in different orders (TOOLCHAIN.md).
+//   plastic_strain  N     float64  [1]  accumulated equivalent plastic strain
+//   kind            N     uint8         0 soil, 1 wall, 2 body (ParticleKind)
+//   body_id         N     int32         -1 for soil and walls
+//   particle_id     N     int64         stable id
+//   connectivity    N     int64         0..N-1: ParaView's Polyvertex needs it explicitly
+// and root attributes time_s (float64), step (int64), particle_count (int64), stress_layout.
+// Optional fields (null in the SnapshotView) are left out; position, kind and particle_id
+// are required. The file is written under a temporary name and renamed when complete.
+//
+// After each file, `<run_dir>/snapshots.xdmf` is rewritten atomically: an XDMF 3 temporal
+// collection with one Uniform grid per snapshot so far, referring to the .h5 files by paths
+// relative to the .xdmf file, so a run directory can be moved or copied as a whole.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sph/io/snapshot_view.hpp"
+
+namespace sph::io {
+
+/// Stored in each snapshot file as the root attribute `stress_layout`.
+inline constexpr const char* kStressLayout =
+    "row-major 3x3: xx xy xz yx yy yz zx zy zz (Pa, tension positive)";
+
+class SnapshotWriter {
+ public:
+  /// Creates `<run_dir>/snapshots/` if needed. Nothing else is written until write().
+  explicit SnapshotWriter(const std::string& run_dir);
+
+  /// Writes the next snapshot file and rewrites snapshots.xdmf. Returns the snapshot's path.
+  /// Throws std::invalid_argument if position, kind or particle_id is null (with count > 0)
+  /// or a vector/tensor field is only partly given; std::runtime_error on any write failure
+  /// (the snapshot index is then not consumed and the XDMF still lists only complete files).
+  std::string write(const SnapshotView& view);
+
+  std::size_t snapshot_count() const { return entries_.size(); }
+  const std::string& xdmf_path() const { return xdmf_path_; }
+
+  /// Relative file name of snapshot `index`: "snapshots/snapshot_000042.h5".
+  static std::string snapshot_name(std::size_t index);
+
+ private:
+  struct Entry {  // what the XDMF needs to know about one written file
+    std::string name;
+    double time_s;
+    std::int64_t step;
+    std::size_t count;
+    bool velocity, density, stress, plastic_strain, body_id;
+  };
+  void write_xdmf() const;
+
+  std::string run_dir_;
+  std::string xdmf_path_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace sph::io

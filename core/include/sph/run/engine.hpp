@@ -1,0 +1,80 @@
+#pragma once
+// The interface the run driver (run_driver.hpp) uses to advance an engine and read its
+// results. Each engine (reference/ on the CPU, solver/ on the GPU) implements it with its
+// own storage, neighbour search, loops, reductions and time loop.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sph/particles/particle_set.hpp"
+#include "sph/physics/rigid_body.hpp"
+#include "sph/physics/tensor.hpp"
+
+namespace sph {
+
+/// Energy terms of the whole system (J). Stored energies are state functions; the
+/// dissipated/work terms are accumulated since t = 0 (start of the run, settling included).
+struct EnergyBudget {
+  double kinetic_soil = 0;         ///< sum 1/2 m v^2 over soil particles
+  double kinetic_bodies = 0;       ///< 1/2 M V^2 + 1/2 Omega . I Omega
+  double gravitational = 0;        ///< sum m g z (soil) + M g z_com (bodies)
+  double elastic = 0;              ///< sum (m/rho) [J2/(2G) + I1^2/(18K)] over soil, wall and body particles
+  double plastic_dissipated = 0;   ///< accumulated plastic work
+  double viscous_dissipated = 0;   ///< accumulated artificial-viscosity dissipation
+  double artificial_stress_work = 0;  ///< accumulated work of the artificial stress (may be +/-)
+  double damping_removed = 0;      ///< kinetic energy removed by settling damping
+  double total() const {
+    return kinetic_soil + kinetic_bodies + gravitational + elastic + plastic_dissipated + viscous_dissipated +
+           artificial_stress_work + damping_removed;
+  }
+};
+
+struct BodyDiagnostics {
+  Vec3<double> position;          ///< centre of mass (m)
+  Vec3<double> velocity;          ///< (m/s)
+  Vec3<double> acceleration;      ///< dV/dt at the end of the step, gravity included (m/s^2)
+  Vec3<double> force;             ///< force of soil and walls on the body, Eqs. (30)-(31) (N)
+  Vec3<double> torque;            ///< about the centre of mass (N m)
+  Vec3<double> angular_velocity;  ///< world frame (rad/s)
+  Quaternion<double> orientation;
+  double lowest_point_z = 0;      ///< lowest world z of the body geometry (m)
+};
+
+struct StepDiagnostics {
+  std::int64_t step = 0;
+  double time_s = 0;              ///< time since the start of the run (settling included)
+  double dt_s = 0;                ///< last step size
+  double max_speed = 0;           ///< max |v| over moving particles
+  std::vector<BodyDiagnostics> bodies;
+  EnergyBudget energy;
+  Vec3<double> momentum;          ///< sum m v (soil) + M V (bodies)
+  Vec3<double> wall_impulse;      ///< accumulated impulse of the walls on the rest (if tracked)
+  Vec3<double> gravity_impulse;   ///< accumulated impulse of gravity on soil and bodies
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  /// One time step.
+  virtual void step() = 0;
+  /// Diagnostics of the current state (computes energy reductions; not free).
+  virtual StepDiagnostics diagnostics() = 0;
+  /// Just the bodies' state and forces (cheap; the driver reads it every step).
+  virtual std::vector<BodyDiagnostics> body_diagnostics() = 0;
+  /// Copies the current particles (double, generation order not guaranteed) into `out`.
+  virtual void copy_particles(ParticleSet& out) = 0;
+  /// Switches bodies from held (settling) to their scene motion with their initial velocity.
+  virtual void release_bodies() = 0;
+  /// Settling damping on/off (damping rate from the scene).
+  virtual void set_settling(bool on) = 0;
+
+  virtual double time() const = 0;
+  virtual std::int64_t step_count() const = 0;
+  virtual std::size_t particle_count() const = 0;
+  virtual std::string name() const = 0;       ///< "cpu-reference" or "gpu"
+  virtual std::string precision() const = 0;  ///< "float64" / "float32"
+  virtual std::string device_description() const = 0;
+};
+
+}  // namespace sph

@@ -1,0 +1,116 @@
+#pragma once
+// The scene: everything a run needs, with every default of SPEC.md as a field.
+// Units are SI and are part of every YAML key name (see data/scenes/README.md).
+// A Scene is produced only by load_scene() (scene_loader.hpp), which validates it.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sph/physics/kernels.hpp"
+#include "sph/physics/material.hpp"
+#include "sph/physics/rigid_body.hpp"
+
+namespace sph {
+
+struct MaterialParams {
+  double density_kg_m3 = 1202.0;          ///< rho0, TJ-1 (paper Table 2)
+  double youngs_modulus_pa = 3.0e6;       ///< E
+  double poisson_ratio = 0.33;            ///< nu, in (-1, 0.5)
+  double friction_angle_deg = 40.0;       ///< phi, in (0, 90)
+  double cohesion_pa = 700.0;             ///< c >= 0
+  double dilatancy_angle_deg = 0.0;       ///< psi in [0, phi]; SPEC default 0
+  DpMatching dp_matching = DpMatching::triaxial_compression;  ///< paper Eqs. (12)-(14)
+};
+
+enum class IntegratorKind { kick_drift_kick };
+enum class NeighbourSearch { cell_list, brute_force };
+
+struct NumericsParams {
+  double particle_spacing_m = 0.002;      ///< dp
+  double smoothing_length_ratio = 1.7;    ///< h/dp (SPEC: n = W(0)/W(dp) = 2.25 at 1.7)
+  KernelKind kernel = KernelKind::hyperbolic;
+  double cfl_number = 0.2;                ///< C in dt = C h / (c_s + |v|max)
+  double force_time_step_factor = 1.0;    ///< dt <= factor * sqrt(h / |a|max)
+  IntegratorKind integrator = IntegratorKind::kick_drift_kick;
+  double viscosity_alpha = 0.1;           ///< alpha of Eq. (18)
+  double viscosity_beta = 0.0;            ///< beta (quadratic term; paper: 0)
+  double artificial_stress_epsilon = 0.3; ///< epsilon of Eq. (20)
+  double artificial_stress_exponent = 2.25; ///< n of F_ij^n
+  double gravity_m_s2 = 9.81;             ///< downward (-z)
+  NeighbourSearch neighbour_search = NeighbourSearch::cell_list;
+};
+
+/// Lateral earth-pressure coefficient of the geostatic initial state.
+enum class K0Rule { jaky, elastic, value };
+
+struct InitialStateParams {
+  K0Rule k0_rule = K0Rule::jaky;          ///< jaky: 1 - sin(phi); elastic: nu/(1-nu); value: k0_value
+  double k0_value = 0.0;                  ///< used when k0_rule == value, in [0, 2]
+  double settling_duration_s = 0.0;       ///< damped settling before the impact (0: none)
+  double settling_damping_per_s = 200.0;  ///< velocity damping rate during settling
+};
+
+struct DomainParams {
+  std::array<double, 3> bed_size_m = {0.6, 0.6, 0.35};  ///< soil bed, x y z; bed surface at z = size_z
+  int wall_layers = 0;                    ///< 0: ceil(2h / dp) (fills the kernel support)
+};
+
+enum class BodyShape {
+  cylinder,          ///< flat-bottomed cylinder with a vertical axis (footpad)
+  hemisphere_nosed,  ///< cylinder of the same radius ending in a hemisphere at the bottom
+};
+
+struct BodyParams {
+  std::string name = "footpad";
+  BodyShape shape = BodyShape::cylinder;
+  double diameter_m = 0.083;
+  double height_m = 0.15;                 ///< total height (hemisphere_nosed: includes the nose)
+  double mass_kg = 1.5;
+  double initial_gap_m = 0.010;           ///< lowest point above the bed surface at t = 0
+  std::array<double, 2> position_xy_m = {0.3, 0.3};   ///< axis position; default: bed centre
+  std::array<double, 3> velocity_m_s = {0.0, 0.0, -4.0};
+  std::array<double, 3> angular_velocity_rad_s = {0.0, 0.0, 0.0};
+  BodyMotion motion = BodyMotion::vertical;
+  int particle_layers = 0;                ///< shell thickness in dp; 0: ceil(2h / dp)
+};
+
+struct RunParams {
+  double end_time_s = 0.15;               ///< physical time after settling
+  int timeseries_every_steps = 10;
+  int snapshot_every_steps = 0;           ///< 0: only the initial and final snapshots
+  int max_steps = 0;                      ///< 0: no limit (stop at end_time_s)
+  int progress_every_seconds = 2;         ///< progress line refresh (wall seconds)
+};
+
+struct Scene {
+  std::string name = "footpad";
+  std::string source_path;                ///< file it was read from ("<built-in>" if none)
+  MaterialParams material;
+  NumericsParams numerics;
+  InitialStateParams initial_state;
+  DomainParams domain;
+  std::vector<BodyParams> bodies;
+  RunParams run;
+
+  double smoothing_length_m() const { return numerics.smoothing_length_ratio * numerics.particle_spacing_m; }
+  /// Wall layers actually used (resolves the 0 = auto default).
+  int resolved_wall_layers() const;
+  int resolved_body_layers(const BodyParams& b) const;
+};
+
+/// Material constants derived from the scene (G, K, a_phi, k_c, a_psi).
+DruckerPragerMaterial<double> derived_material(const Scene& scene);
+/// K0 resolved from the rule.
+double resolved_k0(const Scene& scene);
+
+// Names of enumerations as written in scene files.
+const char* to_string(DpMatching);
+const char* to_string(KernelKind);
+const char* to_string(IntegratorKind);
+const char* to_string(NeighbourSearch);
+const char* to_string(K0Rule);
+const char* to_string(BodyShape);
+const char* to_string(BodyMotion);
+
+}  // namespace sph

@@ -1,0 +1,161 @@
+// Run directory markers and atomic text files. See run_directory.hpp for the life cycle.
+#include "sph/io/run_directory.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace sph::io {
+namespace {
+
+constexpr const char* kRunningMarker = "RUNNING";
+constexpr const char* kFailedMarker = "FAILED";
+
+[[noreturn]] void throw_errno(const std::string& path, const std::string& step, int err) {
+  throw std::runtime_error("cannot write '" + path + "': " + step + " failed: " +
+                           std::strerror(err));
+}
+
+// Best effort: after a rename, fsync the directory so that the new name itself survives a
+// power loss. Failure here does not make the file unreadable, so it is not an error.
+void sync_parent_directory(const fs::path& file) {
+  fs::path dir = file.parent_path();
+  if (dir.empty()) dir = ".";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  (void)::close(fd);
+}
+
+}  // namespace
+
+void write_text_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw_errno(path, "open '" + tmp + "'", errno);
+
+  // On any failure: close, remove the temporary, report. The target is left untouched.
+  auto abandon = [&](const std::string& step, int err) {
+    (void)::close(fd);
+    (void)::unlink(tmp.c_str());
+    throw_errno(path, step, err);
+  };
+  const char* data = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      abandon("write", errno);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  // fsync before rename: otherwise a crash can leave the new name pointing at empty data.
+  if (::fsync(fd) != 0) abandon("fsync", errno);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    (void)::unlink(tmp.c_str());
+    throw_errno(path, "close", err);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    (void)::unlink(tmp.c_str());
+    throw_errno(path, "rename from '" + tmp + "'", err);
+  }
+  sync_parent_directory(path);
+}
+
+std::string iso8601_utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+RunDirectory RunDirectory::create(const std::string& path) {
+  if (path.empty()) throw std::runtime_error("run directory path is empty: choose an -o");
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status)) {
+    // An existing non-empty directory may hold an older run (or anything else): refuse rather
+    // than mix files or overwrite results.
+    if (!fs::is_directory(status))
+      throw std::runtime_error("run directory '" + path +
+                               "' exists and is not a directory; choose another -o");
+    if (!fs::is_empty(path, ec) || ec)
+      throw std::runtime_error("run directory '" + path +
+                               "' already exists and is not empty; choose another -o");
+  } else {
+    fs::create_directories(path, ec);
+    if (ec)
+      throw std::runtime_error("cannot create run directory '" + path + "': " + ec.message() +
+                               "; choose another -o");
+  }
+  RunDirectory dir(path);
+  write_text_file_atomically(dir.path_of(kRunningMarker),
+                             "pid " + std::to_string(::getpid()) + "\nstarted " +
+                                 iso8601_utc_now() + "\n");
+  return dir;
+}
+
+std::string RunDirectory::path_of(const std::string& name) const {
+  return (fs::path(path_) / name).string();
+}
+
+void RunDirectory::finish_success() {
+  if (finished_) throw std::logic_error("run directory '" + path_ + "' already finished");
+  finished_ = true;
+  std::error_code ec;
+  fs::remove(path_of(kRunningMarker), ec);
+  if (ec)
+    throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+}
+
+void RunDirectory::finish_failure(const std::string& reason) {
+  if (finished_) throw std::logic_error("run directory '" + path_ + "' already finished");
+  finished_ = true;
+
+  // Every step is tried even if an earlier one failed: a half-marked failed run is worse than
+  // one whose marking reports an error.
+  std::vector<std::string> errors;
+  try {
+    write_text_file_atomically(path_of(kFailedMarker),
+                               reason + (reason.empty() || reason.back() != '\n' ? "\n" : "") +
+                                   "failed " + iso8601_utc_now() + "\n");
+  } catch (const std::exception& e) {
+    errors.emplace_back(e.what());
+  }
+  for (const char* name : kIncompleteOnFailure) {
+    const std::string from = path_of(name);
+    std::error_code ec;
+    if (!fs::exists(from, ec)) continue;
+    fs::rename(from, from + ".incomplete", ec);
+    if (ec) errors.push_back("cannot rename '" + from + "': " + ec.message());
+  }
+  // RUNNING goes last: while it is there a reader does not trust the directory's contents.
+  std::error_code ec;
+  fs::remove(path_of(kRunningMarker), ec);
+  if (ec) errors.push_back("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+
+  if (!errors.empty()) {
+    std::string text = "marking run '" + path_ + "' as failed:";
+    for (const std::string& e : errors) text += " " + e + ";";
+    throw std::runtime_error(text);
+  }
+}
+
+}  // namespace sph::io

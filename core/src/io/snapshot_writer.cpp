@@ -1,0 +1,244 @@
+// SnapshotWriter: one HDF5 file per snapshot plus an XDMF 3 index for ParaView.
+// See snapshot_writer.hpp for the file layout.
+#include "sph/io/snapshot_writer.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "h5_handle.hpp"
+#include "sph/io/run_directory.hpp"
+
+namespace fs = std::filesystem;
+
+namespace sph::io {
+namespace {
+
+using detail::check;
+using detail::check_id;
+
+// Interleaved fields (position, velocity, stress, connectivity) are assembled in blocks of this
+// many rows, so that a 20 M-particle snapshot needs a few MiB of staging memory, not GiBs.
+constexpr std::size_t kBlockRows = std::size_t{1} << 16;
+
+// Creates dataset `name` of shape {n} (columns == 1) or {n, columns} with a `unit` attribute.
+detail::H5Dataset create_dataset(hid_t file, const std::string& path, const char* name,
+                                 hid_t file_type, std::size_t n, std::size_t columns,
+                                 const char* unit) {
+  const hsize_t dims[2] = {n, columns};
+  const int rank = columns == 1 ? 1 : 2;
+  const std::string op = std::string("create dataset /") + name;
+  detail::H5Dataspace space(check_id(H5Screate_simple(rank, dims, nullptr), path, op));
+  detail::H5Dataset ds(check_id(
+      H5Dcreate2(file, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), path,
+      op));
+  detail::write_string_attribute(ds.get(), "unit", unit, path);
+  return ds;
+}
+
+// A 1-D field stored as given.
+void write_plain(hid_t file, const std::string& path, const char* name, hid_t file_type,
+                 hid_t mem_type, std::size_t n, const void* data, const char* unit) {
+  detail::H5Dataset ds = create_dataset(file, path, name, file_type, n, 1, unit);
+  if (n > 0)
+    check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), path,
+          std::string("write /") + name);
+}
+
+// An n x columns field assembled block by block: fill(first_row, rows, out) writes
+// rows * columns values, row-major, to out.
+template <typename T, typename Fill>
+void write_blocked(hid_t file, const std::string& path, const char* name, hid_t file_type,
+                   hid_t mem_type, std::size_t n, std::size_t columns, const char* unit,
+                   Fill fill) {
+  detail::H5Dataset ds = create_dataset(file, path, name, file_type, n, columns, unit);
+  const std::string op = std::string("write /") + name;
+  const int rank = columns == 1 ? 1 : 2;
+  detail::H5Dataspace target(check_id(H5Dget_space(ds.get()), path, op));
+  std::vector<T> buffer(std::min(n, kBlockRows) * columns);
+  for (std::size_t first = 0; first < n; first += kBlockRows) {
+    const std::size_t rows = std::min(kBlockRows, n - first);
+    fill(first, rows, buffer.data());
+    const hsize_t start[2] = {first, 0};
+    const hsize_t count[2] = {rows, columns};
+    detail::H5Dataspace memory(check_id(H5Screate_simple(rank, count, nullptr), path, op));
+    check(H5Sselect_hyperslab(target.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), path,
+          op);
+    check(H5Dwrite(ds.get(), mem_type, memory.get(), target.get(), H5P_DEFAULT, buffer.data()),
+          path, op);
+  }
+}
+
+// x/y/z arrays -> N x 3 rows.
+void write_vector(hid_t file, const std::string& path, const char* name, std::size_t n,
+                  const double* const xyz[3], const char* unit) {
+  write_blocked<double>(file, path, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, 3, unit,
+                        [&](std::size_t first, std::size_t rows, double* out) {
+                          for (std::size_t i = 0; i < rows; ++i)
+                            for (std::size_t c = 0; c < 3; ++c) out[3 * i + c] = xyz[c][first + i];
+                        });
+}
+
+// Sym3 order (xx, yy, zz, xy, yz, xz) -> full row-major 3x3 (xx xy xz / yx yy yz / zx zy zz).
+constexpr std::size_t kSym3ToFull[9] = {0, 3, 5, 3, 1, 4, 5, 4, 2};
+
+void write_stress(hid_t file, const std::string& path, std::size_t n, const double* const s[6]) {
+  write_blocked<double>(file, path, "stress", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, 9, "Pa",
+                        [&](std::size_t first, std::size_t rows, double* out) {
+                          for (std::size_t i = 0; i < rows; ++i)
+                            for (std::size_t c = 0; c < 9; ++c)
+                              out[9 * i + c] = s[kSym3ToFull[c]][first + i];
+                        });
+}
+
+// All-or-none check for the component arrays of one field.
+template <std::size_t K>
+bool present(const double* const (&parts)[K], const char* field) {
+  const auto given = std::count_if(parts, parts + K, [](const double* p) { return p != nullptr; });
+  if (given != 0 && given != static_cast<std::ptrdiff_t>(K))
+    throw std::invalid_argument(std::string("SnapshotWriter: ") + field +
+                                " is only partly given (some component arrays are null)");
+  return given != 0;
+}
+
+std::string format_double(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+}  // namespace
+
+SnapshotWriter::SnapshotWriter(const std::string& run_dir)
+    : run_dir_(run_dir), xdmf_path_((fs::path(run_dir) / "snapshots.xdmf").string()) {
+  std::error_code ec;
+  fs::create_directories(fs::path(run_dir) / "snapshots", ec);
+  if (ec)
+    throw std::runtime_error("cannot create '" + (fs::path(run_dir) / "snapshots").string() +
+                             "': " + ec.message());
+}
+
+std::string SnapshotWriter::snapshot_name(std::size_t index) {
+  char text[48];
+  std::snprintf(text, sizeof text, "snapshots/snapshot_%06zu.h5", index);
+  return text;
+}
+
+std::string SnapshotWriter::write(const SnapshotView& v) {
+  const std::size_t n = v.count;
+  Entry entry{snapshot_name(entries_.size()), v.time_s, v.step, n, false, false, false, false,
+              false};
+  if (n > 0 && (!present(v.position, "position") || v.kind == nullptr || v.particle_id == nullptr))
+    throw std::invalid_argument("SnapshotWriter: position, kind and particle_id are required");
+  entry.velocity = n > 0 && present(v.velocity, "velocity");
+  entry.stress = n > 0 && present(v.stress, "stress");
+  entry.density = n > 0 && v.density != nullptr;
+  entry.plastic_strain = n > 0 && v.plastic_strain != nullptr;
+  entry.body_id = n > 0 && v.body_id != nullptr;
+
+  // Written under a temporary name and renamed when closed: a snapshot file with its final
+  // name is always complete, and the XDMF only ever lists such files.
+  detail::silence_hdf5_errors();
+  const std::string path = (fs::path(run_dir_) / entry.name).string();
+  const std::string tmp = path + ".tmp";
+  try {
+    detail::H5File file(
+        check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp, "create"));
+    const hid_t f = file.get();
+    write_vector(f, tmp, "position", n, v.position, "m");
+    if (entry.velocity) write_vector(f, tmp, "velocity", n, v.velocity, "m/s");
+    if (entry.density)
+      write_plain(f, tmp, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n, v.density, "kg/m^3");
+    if (entry.stress) write_stress(f, tmp, n, v.stress);
+    if (entry.plastic_strain)
+      write_plain(f, tmp, "plastic_strain", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, n,
+                  v.plastic_strain, "1");
+    write_plain(f, tmp, "kind", H5T_STD_U8LE, H5T_NATIVE_UINT8, n, v.kind, "1");
+    if (entry.body_id)
+      write_plain(f, tmp, "body_id", H5T_STD_I32LE, H5T_NATIVE_INT32, n, v.body_id, "1");
+    write_plain(f, tmp, "particle_id", H5T_STD_I64LE, H5T_NATIVE_INT64, n, v.particle_id, "1");
+    write_blocked<std::int64_t>(f, tmp, "connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, n, 1,
+                                "1", [](std::size_t first, std::size_t rows, std::int64_t* out) {
+                                  for (std::size_t i = 0; i < rows; ++i)
+                                    out[i] = static_cast<std::int64_t>(first + i);
+                                });
+    detail::write_double_attribute(f, "time_s", v.time_s, tmp);
+    detail::write_int64_attribute(f, "step", v.step, tmp);
+    detail::write_int64_attribute(f, "particle_count", static_cast<std::int64_t>(n), tmp);
+    detail::write_string_attribute(f, "stress_layout", kStressLayout, tmp);
+    detail::write_string_attribute(f, "kind_values", "0 soil, 1 wall, 2 body", tmp);
+    if (!file.close()) detail::fail(tmp, "close");
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec)
+      throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);  // no half-written file left behind (H5File closed it by now)
+    throw;
+  }
+
+  entries_.push_back(entry);
+  try {
+    write_xdmf();
+  } catch (...) {
+    entries_.pop_back();  // keep the index in step with what the XDMF lists
+    throw;
+  }
+  return path;
+}
+
+// XDMF 3 temporal collection. DataItem paths are relative to the .xdmf file (both sit in the
+// run directory). NumberType/Precision must match the HDF5 types written above.
+void SnapshotWriter::write_xdmf() const {
+  std::string x;
+  x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n";
+  x += "<!-- Written by sph::io::SnapshotWriter; rewritten after every snapshot. -->\n";
+  x += "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n";
+  x += "  <Domain>\n";
+  x += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const Entry& e : entries_) {
+    const std::string n = std::to_string(e.count);
+    auto item = [&](const std::string& dims, const char* type, int precision,
+                    const char* dataset) {
+      return "          <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
+             "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + e.name +
+             ":/" + dataset + "</DataItem>\n";
+    };
+    auto attribute = [&](const char* name, const char* kind, const std::string& dims,
+                         const char* type, int precision) {
+      return std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"" + kind +
+             "\" Center=\"Node\">\n" + item(dims, type, precision, name) +
+             "        </Attribute>\n";
+    };
+    const std::string stem = fs::path(e.name).stem().string();
+    x += "      <Grid Name=\"" + stem + "\" GridType=\"Uniform\">\n";
+    x += "        <Time Value=\"" + format_double(e.time_s) + "\"/>\n";
+    x += "        <Information Name=\"step\" Value=\"" + std::to_string(e.step) + "\"/>\n";
+    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
+         "\" NodesPerElement=\"1\">\n";
+    x += item(n, "Int", 8, "connectivity");
+    x += "        </Topology>\n";
+    x += "        <Geometry GeometryType=\"XYZ\">\n";
+    x += item(n + " 3", "Float", 8, "position");
+    x += "        </Geometry>\n";
+    if (e.velocity) x += attribute("velocity", "Vector", n + " 3", "Float", 8);
+    if (e.density) x += attribute("density", "Scalar", n, "Float", 8);
+    if (e.stress) x += attribute("stress", "Tensor", n + " 9", "Float", 8);
+    if (e.plastic_strain) x += attribute("plastic_strain", "Scalar", n, "Float", 8);
+    x += attribute("kind", "Scalar", n, "UChar", 1);
+    if (e.body_id) x += attribute("body_id", "Scalar", n, "Int", 4);
+    x += attribute("particle_id", "Scalar", n, "Int", 8);
+    x += "      </Grid>\n";
+  }
+  x += "    </Grid>\n";
+  x += "  </Domain>\n";
+  x += "</Xdmf>\n";
+  write_text_file_atomically(xdmf_path_, x);
+}
+
+}  // namespace sph::io

@@ -1,0 +1,126 @@
+// Initial particle placement. Every particle stands for a cube of side dp:
+//  - soil: centres ((i + 1/2) dp, (j + 1/2) dp, (k + 1/2) dp) filling the bed
+//    [0, Lx] x [0, Ly] x [0, Lz]; the bed surface is z = Lz;
+//  - walls: the same lattice continued for `wall_layers` layers below the floor and
+//    beside the four sides, up to the bed surface (the top is free);
+//  - bodies: a lattice of spacing dp in the body frame, centred on the axis, keeping the
+//    points within `particle_layers` dp of the body surface (a shell thick enough to fill
+//    the kernel support; the interior never meets soil).
+#include "sph/particles/generate.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "sph/bodies/body_geometry.hpp"
+
+namespace sph {
+
+namespace {
+
+struct Lattice {
+  long nx, ny, nz;  // soil cells per axis
+  long layers;      // wall layers
+  double dp;
+  double at(long i) const { return (static_cast<double>(i) + 0.5) * dp; }  // cell-centre coordinate
+};
+
+Lattice bed_lattice(const Scene& s) {
+  const double dp = s.numerics.particle_spacing_m;
+  auto cells = [dp](double length) { return static_cast<long>(std::floor(length / dp + 0.5)); };
+  return {cells(s.domain.bed_size_m[0]), cells(s.domain.bed_size_m[1]), cells(s.domain.bed_size_m[2]),
+          static_cast<long>(s.resolved_wall_layers()), dp};
+}
+
+/// Calls f(x, y, z, kind) for each soil and wall particle, soil first.
+template <class F>
+void for_each_bed_particle(const Lattice& l, F&& f) {
+  for (long k = 0; k < l.nz; ++k)
+    for (long j = 0; j < l.ny; ++j)
+      for (long i = 0; i < l.nx; ++i)
+        f(l.at(i), l.at(j), l.at(k), ParticleKind::soil);
+  for (long k = -l.layers; k < l.nz; ++k)
+    for (long j = -l.layers; j < l.ny + l.layers; ++j)
+      for (long i = -l.layers; i < l.nx + l.layers; ++i) {
+        const bool inside = k >= 0 && i >= 0 && i < l.nx && j >= 0 && j < l.ny;
+        if (!inside) f(l.at(i), l.at(j), l.at(k), ParticleKind::wall);
+      }
+}
+
+/// Calls f(p_body_frame) for each particle of a body (origin at the lowest axis point).
+template <class F>
+void for_each_body_particle(const Scene& s, const BodyParams& b, F&& f) {
+  const double dp = s.numerics.particle_spacing_m;
+  const BodyGeometry g = BodyGeometry::from(b);
+  const double shell = s.resolved_body_layers(b) * dp;
+  const long nr = static_cast<long>(std::ceil(g.radius / dp));
+  const long nz = static_cast<long>(std::ceil(g.height / dp));
+  for (long k = 0; k < nz; ++k)
+    for (long j = -nr; j < nr; ++j)
+      for (long i = -nr; i < nr; ++i) {
+        const Vec3<double> p{(static_cast<double>(i) + 0.5) * dp, (static_cast<double>(j) + 0.5) * dp,
+                             (static_cast<double>(k) + 0.5) * dp};
+        const double d = g.depth(p);
+        if (d > 0.0 && d <= shell) f(p);
+      }
+}
+
+}  // namespace
+
+ParticleCounts count_particles(const Scene& scene) {
+  ParticleCounts c;
+  const Lattice l = bed_lattice(scene);
+  c.soil = static_cast<std::size_t>(l.nx * l.ny * l.nz);
+  const long outer = (l.nx + 2 * l.layers) * (l.ny + 2 * l.layers) * (l.nz + l.layers);
+  c.wall = static_cast<std::size_t>(outer) - c.soil;
+  for (const auto& b : scene.bodies) {
+    std::size_t n = 0;
+    for_each_body_particle(scene, b, [&n](const Vec3<double>&) { ++n; });
+    c.per_body.push_back(n);
+    c.body += n;
+  }
+  return c;
+}
+
+ParticleSet generate_particles(const Scene& scene) {
+  const ParticleCounts counts = count_particles(scene);
+  const Lattice l = bed_lattice(scene);
+  const double rho0 = scene.material.density_kg_m3;
+  const double mass = rho0 * l.dp * l.dp * l.dp;
+  const double g = scene.numerics.gravity_m_s2;
+  const double z_surface = static_cast<double>(l.nz) * l.dp;
+  const double k0 = resolved_k0(scene);
+
+  ParticleSet p;
+  p.reserve(counts.total());
+  for_each_bed_particle(l, [&](double x, double y, double z, ParticleKind kind) {
+    p.push(x, y, z, mass, rho0, kind);
+    // Geostatic stress (SPEC 1): sigma_zz = -rho0 g (z_surface - z), sigma_xx = sigma_yy = K0 sigma_zz.
+    const double szz = -rho0 * g * (z_surface - z);
+    p.szz.back() = szz;
+    p.sxx.back() = k0 * szz;
+    p.syy.back() = k0 * szz;
+  });
+  for (std::size_t bi = 0; bi < scene.bodies.size(); ++bi) {
+    const BodyParams& b = scene.bodies[bi];
+    const BodyGeometry geom = BodyGeometry::from(b);
+    const MassProperties mp = mass_properties(geom, b.mass_kg);
+    // World position of the body-frame origin (lowest axis point) at t = 0.
+    const Vec3<double> origin{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m};
+    const Vec3<double> v{b.velocity_m_s[0], b.velocity_m_s[1], b.velocity_m_s[2]};
+    for_each_body_particle(scene, b, [&](const Vec3<double>& q) {
+      const Vec3<double> w = origin + q;
+      p.push(w.x, w.y, w.z, mass, rho0, ParticleKind::body, static_cast<std::int32_t>(bi));
+      const Vec3<double> r = q - mp.centre_of_mass;
+      p.body_rx.back() = r.x;
+      p.body_ry.back() = r.y;
+      p.body_rz.back() = r.z;
+      p.vx.back() = v.x;
+      p.vy.back() = v.y;
+      p.vz.back() = v.z;
+    });
+  }
+  if (p.size() != counts.total()) throw std::logic_error("generate_particles: count mismatch");
+  return p;
+}
+
+}  // namespace sph

@@ -1,0 +1,104 @@
+// Scene-file names of the enumerations. The switches have no default so that a new
+// enumerator without a name is a compiler warning.
+#include "sph/scene/scene_enums.hpp"
+
+namespace sph {
+
+const char* to_string(DpMatching v) {
+  switch (v) {
+    case DpMatching::triaxial_compression: return "triaxial_compression";
+    case DpMatching::triaxial_extension: return "triaxial_extension";
+    case DpMatching::plane_strain: return "plane_strain";
+  }
+  return "?";
+}
+
+const char* to_string(KernelKind v) {
+  switch (v) {
+    case KernelKind::hyperbolic: return "hyperbolic";
+    case KernelKind::cubic_spline: return "cubic_spline";
+    case KernelKind::wendland_c2: return "wendland_c2";
+  }
+  return "?";
+}
+
+const char* to_string(IntegratorKind v) {
+  switch (v) {
+    case IntegratorKind::kick_drift_kick: return "kick_drift_kick";
+  }
+  return "?";
+}
+
+const char* to_string(NeighbourSearch v) {
+  switch (v) {
+    case NeighbourSearch::cell_list: return "cell_list";
+    case NeighbourSearch::brute_force: return "brute_force";
+  }
+  return "?";
+}
+
+const char* to_string(K0Rule v) {
+  switch (v) {
+    case K0Rule::jaky: return "jaky";
+    case K0Rule::elastic: return "elastic";
+    case K0Rule::value: return "value";
+  }
+  return "?";
+}
+
+const char* to_string(BodyShape v) {
+  switch (v) {
+    case BodyShape::cylinder: return "cylinder";
+    case BodyShape::hemisphere_nosed: return "hemisphere_nosed";
+  }
+  return "?";
+}
+
+const char* to_string(BodyMotion v) {
+  switch (v) {
+    case BodyMotion::vertical: return "vertical";
+    case BodyMotion::free: return "free";
+    case BodyMotion::fixed: return "fixed";
+  }
+  return "?";
+}
+
+template <>
+const std::vector<DpMatching>& enum_values<DpMatching>() {
+  static const std::vector<DpMatching> v{DpMatching::triaxial_compression, DpMatching::triaxial_extension,
+                                         DpMatching::plane_strain};
+  return v;
+}
+template <>
+const std::vector<KernelKind>& enum_values<KernelKind>() {
+  static const std::vector<KernelKind> v{KernelKind::hyperbolic, KernelKind::cubic_spline,
+                                         KernelKind::wendland_c2};
+  return v;
+}
+template <>
+const std::vector<IntegratorKind>& enum_values<IntegratorKind>() {
+  static const std::vector<IntegratorKind> v{IntegratorKind::kick_drift_kick};
+  return v;
+}
+template <>
+const std::vector<NeighbourSearch>& enum_values<NeighbourSearch>() {
+  static const std::vector<NeighbourSearch> v{NeighbourSearch::cell_list, NeighbourSearch::brute_force};
+  return v;
+}
+template <>
+const std::vector<K0Rule>& enum_values<K0Rule>() {
+  static const std::vector<K0Rule> v{K0Rule::jaky, K0Rule::elastic, K0Rule::value};
+  return v;
+}
+template <>
+const std::vector<BodyShape>& enum_values<BodyShape>() {
+  static const std::vector<BodyShape> v{BodyShape::cylinder, BodyShape::hemisphere_nosed};
+  return v;
+}
+template <>
+const std::vector<BodyMotion>& enum_values<BodyMotion>() {
+  static const std::vector<BodyMotion> v{BodyMotion::vertical, BodyMotion::free, BodyMotion::fixed};
+  return v;
+}
+
+}  // namespace sph

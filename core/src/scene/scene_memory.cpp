@@ -1,0 +1,45 @@
+// Memory budget of a run, checked before any particle is allocated.
+#include <cmath>
+#include <cstdio>
+
+#include "scene_rules.hpp"
+#include "sph/particles/generate.hpp"
+#include "sph/scene/scene_memory.hpp"
+
+namespace sph {
+
+namespace {
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+
+std::string three_digits(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+std::string gib(double bytes) { return three_digits(bytes / kGiB) + " GiB"; }
+}  // namespace
+
+void check_memory_for_count(const Scene& scene, std::size_t particle_count, double bytes_per_particle,
+                            double available_bytes, const std::string& engine_name) {
+  const double estimate = static_cast<double>(particle_count) * bytes_per_particle;
+  if (!(estimate > available_bytes)) return;
+  const double dp = scene.numerics.particle_spacing_m;
+  // Round the advice up in the third significant digit so that it does fit.
+  double fit = dp * std::cbrt(estimate / available_bytes);
+  const double scale = std::pow(10.0, std::floor(std::log10(fit)) - 2.0);
+  fit = std::ceil(fit / scale) * scale;
+  throw SceneError(scene_rules::scene_file(scene),
+                   {{"numerics.particle_spacing_m",
+                     "the run needs about " + std::to_string(particle_count) + " particles x " +
+                         scene_rules::format_number(bytes_per_particle) + " bytes = " + gib(estimate) +
+                         ", more than the " + gib(available_bytes) + " available to engine '" + engine_name +
+                         "'; increase particle_spacing_m to at least " + three_digits(fit) +
+                         " (now " + scene_rules::format_number(dp) + ") or reduce domain.bed_size_m"}});
+}
+
+void check_memory(const Scene& scene, double bytes_per_particle, double available_bytes,
+                  const std::string& engine_name) {
+  check_memory_for_count(scene, count_particles(scene).total(), bytes_per_particle, available_bytes, engine_name);
+}
+
+}  // namespace sph

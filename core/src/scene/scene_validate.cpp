@@ -1,0 +1,360 @@
+// Range and cross-field rules of a Scene (data/scenes/README.md lists them with their
+// sources), the SceneError report, and the message helpers shared with the loader.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+
+#include "scene_rules.hpp"
+
+namespace sph {
+
+namespace {
+std::string report(const std::string& file, const std::vector<SceneIssue>& issues) {
+  std::string out;
+  for (const SceneIssue& i : issues) {
+    if (!out.empty()) out += '\n';
+    out += file + ": ";
+    if (!i.key.empty()) out += i.key + ": ";
+    out += i.message;
+  }
+  return out;
+}
+}  // namespace
+
+SceneError::SceneError(std::string file, std::vector<SceneIssue> issues)
+    : std::runtime_error(report(file, issues)), file_(std::move(file)), issues_(std::move(issues)) {}
+
+namespace scene_rules {
+
+bool in_bound(double v, const Bound& b) {
+  const bool lo_ok = b.lo_open ? v > b.lo : v >= b.lo;
+  const bool hi_ok = b.hi_open ? v < b.hi : v <= b.hi;
+  return lo_ok && hi_ok;
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, res.ptr);
+  // to_chars writes "1e+06" / "2.5e-07"; drop the '+' and the exponent's leading zeros.
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::string mantissa = s.substr(0, e), exponent = s.substr(e + 1);
+  std::string sign;
+  if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
+    if (exponent[0] == '-') sign = "-";
+    exponent.erase(0, 1);
+  }
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return mantissa + "e" + sign + exponent;
+}
+
+std::string bound_text(const std::string& name, const Bound& b) {
+  return format_number(b.lo) + (b.lo_open ? " < " : " <= ") + name + (b.hi_open ? " < " : " <= ") +
+         format_number(b.hi);
+}
+
+std::string range_message(const std::string& name, double v, const Bound& b, const std::string& extra) {
+  return "value " + format_number(v) + " is out of range; allowed: " + bound_text(name, b) + extra;
+}
+
+std::string parent_key(const std::string& key) {
+  const auto pos = key.find_last_of(".[");
+  return pos == std::string::npos ? std::string() : key.substr(0, pos);
+}
+
+std::string leaf_name(const std::string& key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+}  // namespace
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  std::size_t best = 3;
+  std::string best_word;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best) {
+      best = d;
+      best_word = c;
+    }
+  }
+  return best_word.empty() ? "" : "; did you mean '" + best_word + "'?";
+}
+
+bool valid_name(const std::string& s) {
+  if (s.empty()) return false;
+  return std::all_of(s.begin(), s.end(), [](char ch) {
+    return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '.' ||
+           ch == '_' || ch == '-';
+  });
+}
+
+std::string scene_file(const Scene& scene) { return scene.source_path.empty() ? "<built-in>" : scene.source_path; }
+
+namespace {
+
+/// Collects issues and remembers which keys failed, so that rules built on a failed key
+/// stay silent instead of repeating the problem.
+class Checker {
+ public:
+  explicit Checker(const std::set<std::string>& skip) : bad_(skip) {}
+
+  /// False if `key` or any key enclosing it ("bodies[0]" for "bodies[0].mass_kg") failed.
+  bool ok(std::string key) const {
+    for (; !key.empty(); key = parent_key(key))
+      if (bad_.count(key)) return false;
+    return true;
+  }
+  void fail(const std::string& key, std::string message) {
+    issues_.push_back({key, std::move(message)});
+    bad_.insert(key);
+  }
+  /// Finite and inside `b`; `extra` is appended to the allowed range in the message.
+  void range(const std::string& key, double v, const Bound& b, const std::string& extra = "") {
+    if (!ok(key)) return;
+    if (!std::isfinite(v)) return fail(key, "must be a finite number; got " + format_number(v));
+    if (!in_bound(v, b)) fail(key, range_message(leaf_name(key), v, b, extra));
+  }
+  template <std::size_t N>
+  void range(const std::string& key, const std::array<double, N>& v, const Bound& b) {
+    if (!ok(key)) return;
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      range(k, v[i], b);
+    }
+    for (std::size_t i = 0; i < N; ++i)
+      if (!ok(key + "[" + std::to_string(i) + "]")) bad_.insert(key);
+  }
+  template <std::size_t N>
+  void finite(const std::string& key, const std::array<double, N>& v) {
+    for (std::size_t i = 0; i < N && ok(key); ++i) {
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      if (!ok(k)) {
+        bad_.insert(key);
+      } else if (!std::isfinite(v[i])) {
+        fail(k, "must be a finite number; got " + format_number(v[i]));
+        bad_.insert(key);
+      }
+    }
+  }
+  std::vector<SceneIssue> take() { return std::move(issues_); }
+
+ private:
+  std::set<std::string> bad_;
+  std::vector<SceneIssue> issues_;
+};
+
+/// Explicit layer counts must fill the kernel support, n * dp >= 2h (SPEC.md section 1,
+/// "Walls"); the least such n is what auto resolves to.
+void check_layers(Checker& c, const std::string& key, int layers, int auto_layers, const Scene& s) {
+  if (!c.ok(key) || layers == 0) return;
+  const std::string name = leaf_name(key);
+  c.range(key, layers, kLayers, ", or auto");
+  if (!c.ok(key) || !c.ok("numerics.particle_spacing_m") || !c.ok("numerics.smoothing_length_ratio")) return;
+  if (layers < auto_layers) {
+    const double dp = s.numerics.particle_spacing_m;
+    c.fail(key, "value " + std::to_string(layers) + " does not fill the kernel support (" + name +
+                    " * particle_spacing_m = " + format_number(layers * dp) + " < 2h = " +
+                    format_number(2.0 * s.smoothing_length_m()) + "); allowed: " + std::to_string(auto_layers) +
+                    " <= " + name + " <= " + format_number(kLayers.hi) + ", or auto");
+  }
+}
+
+void check_fields(Checker& c, const Scene& s) {
+  if (c.ok("name") && !valid_name(s.name))
+    c.fail("name", "'" + s.name + "' is not a valid name; allowed: one or more of A-Z a-z 0-9 . _ -");
+
+  const MaterialParams& m = s.material;
+  c.range("material.density_kg_m3", m.density_kg_m3, kDensity);
+  c.range("material.youngs_modulus_pa", m.youngs_modulus_pa, kYoungs);
+  c.range("material.poisson_ratio", m.poisson_ratio, kPoisson);
+  c.range("material.friction_angle_deg", m.friction_angle_deg, kFriction);
+  c.range("material.cohesion_pa", m.cohesion_pa, kCohesion);
+  // Dilatancy psi <= phi (SPEC.md section 1: non-associated flow, default psi = 0).
+  const std::string psi_key = "material.dilatancy_angle_deg";
+  if (c.ok("material.friction_angle_deg") && c.ok(psi_key)) {
+    c.range(psi_key, m.dilatancy_angle_deg, closed(0, m.friction_angle_deg), " (friction_angle_deg)");
+  } else {
+    c.range(psi_key, m.dilatancy_angle_deg, kDilatancy);
+  }
+
+  const NumericsParams& n = s.numerics;
+  c.range("numerics.particle_spacing_m", n.particle_spacing_m, kSpacing);
+  c.range("numerics.smoothing_length_ratio", n.smoothing_length_ratio, kSmoothingRatio);
+  c.range("numerics.cfl_number", n.cfl_number, kCfl);
+  c.range("numerics.force_time_step_factor", n.force_time_step_factor, kForceFactor);
+  c.range("numerics.artificial_viscosity.alpha", n.viscosity_alpha, kViscosity);
+  c.range("numerics.artificial_viscosity.beta", n.viscosity_beta, kViscosity);
+  c.range("numerics.artificial_stress.epsilon", n.artificial_stress_epsilon, kStressEpsilon);
+  c.range("numerics.artificial_stress.exponent", n.artificial_stress_exponent, kStressExponent);
+  c.range("numerics.gravity_m_s2", n.gravity_m_s2, kGravity);
+
+  const InitialStateParams& is = s.initial_state;
+  if (is.k0_rule == K0Rule::value) c.range("initial_state.k0", is.k0_value, kK0, ", or jaky, or elastic");
+  c.range("initial_state.settling.duration_s", is.settling_duration_s, kSettlingDuration);
+  c.range("initial_state.settling.damping_per_s", is.settling_damping_per_s, kSettlingDamping);
+
+  c.range("domain.bed_size_m", s.domain.bed_size_m, kBedSize);
+
+  const RunParams& r = s.run;
+  c.range("run.end_time_s", r.end_time_s, kEndTime);
+  c.range("run.timeseries_every_steps", r.timeseries_every_steps, kTimeseriesEvery);
+  c.range("run.snapshot_every_steps", r.snapshot_every_steps, kSnapshotEvery);
+  c.range("run.max_steps", r.max_steps, kMaxSteps);
+  c.range("run.progress_every_seconds", r.progress_every_seconds, kProgressEvery);
+}
+
+std::string body_key(std::size_t i, const std::string& leaf) { return "bodies[" + std::to_string(i) + "]." + leaf; }
+
+void check_body_fields(Checker& c, const Scene& s, std::size_t i) {
+  const BodyParams& b = s.bodies[i];
+  auto k = [i](const char* leaf) { return body_key(i, leaf); };
+  if (c.ok(k("name")) && !valid_name(b.name))
+    c.fail(k("name"), "'" + b.name + "' is not a valid name; allowed: one or more of A-Z a-z 0-9 . _ -");
+  for (std::size_t j = 0; j < i && c.ok(k("name")); ++j)
+    if (s.bodies[j].name == b.name)
+      c.fail(k("name"), "duplicate body name '" + b.name + "' (also bodies[" + std::to_string(j) +
+                            "]); body names must be unique");
+  c.range(k("diameter_m"), b.diameter_m, kBodyLength);
+  c.range(k("height_m"), b.height_m, kBodyLength);
+  c.range(k("mass_kg"), b.mass_kg, kMass);
+  c.range(k("initial_gap_m"), b.initial_gap_m, kGap);
+  c.finite(k("position_xy_m"), b.position_xy_m);  // its range is the bed (cross rule below)
+  c.range(k("velocity_m_s"), b.velocity_m_s, kVelocity);
+  c.range(k("angular_velocity_rad_s"), b.angular_velocity_rad_s, kAngularVelocity);
+  // The nose of a hemisphere_nosed body is a hemisphere of radius diameter/2 (SPEC.md section 2).
+  if (b.shape == BodyShape::hemisphere_nosed && c.ok(k("height_m")) && c.ok(k("diameter_m")) &&
+      c.ok(k("shape")) && b.height_m < 0.5 * b.diameter_m)
+    c.fail(k("height_m"), "value " + format_number(b.height_m) +
+                              " is shorter than the hemispherical nose; allowed: diameter_m/2 = " +
+                              format_number(0.5 * b.diameter_m) + " <= height_m <= " + format_number(kBodyLength.hi));
+  // Vertical motion integrates only v_z (rigid_body.hpp kick()); other components would be dropped.
+  if (b.motion == BodyMotion::vertical && c.ok(k("motion"))) {
+    if (c.ok(k("velocity_m_s")) && (b.velocity_m_s[0] != 0.0 || b.velocity_m_s[1] != 0.0))
+      c.fail(k("velocity_m_s"), "motion: vertical moves along z only; allowed: velocity_m_s = [0, 0, vz] "
+                                "(use motion: free for a horizontal velocity)");
+    if (c.ok(k("angular_velocity_rad_s")) &&
+        (b.angular_velocity_rad_s[0] != 0.0 || b.angular_velocity_rad_s[1] != 0.0 ||
+         b.angular_velocity_rad_s[2] != 0.0))
+      c.fail(k("angular_velocity_rad_s"), "motion: vertical does not rotate; allowed: angular_velocity_rad_s = "
+                                          "[0, 0, 0] (use motion: free to spin the body)");
+  }
+}
+
+void check_cross_fields(Checker& c, const Scene& s) {
+  const double dp = s.numerics.particle_spacing_m;
+  const bool dp_ok = c.ok("numerics.particle_spacing_m");
+  const std::array<double, 3>& bed = s.domain.bed_size_m;
+
+  // Each bed side holds at least a few particles.
+  for (std::size_t i = 0; i < 3 && dp_ok; ++i) {
+    const std::string key = "domain.bed_size_m[" + std::to_string(i) + "]";
+    if (c.ok(key) && bed[i] < kBedMinSpacings * dp) {
+      c.fail(key, "value " + format_number(bed[i]) + " is smaller than " + format_number(kBedMinSpacings) +
+                      " particle spacings; allowed: " + format_number(kBedMinSpacings * dp) +
+                      " (4 * particle_spacing_m) <= bed_size_m <= " + format_number(kBedSize.hi));
+    }
+  }
+  const int auto_layers = (dp_ok && c.ok("numerics.smoothing_length_ratio")) ? s.resolved_wall_layers() : 0;
+  if (auto_layers > 0) {
+    check_layers(c, "domain.wall_layers", s.domain.wall_layers, auto_layers, s);
+  } else if (s.domain.wall_layers != 0) {
+    c.range("domain.wall_layers", s.domain.wall_layers, kLayers, ", or auto");
+  }
+
+  if (s.bodies.size() > kMaxBodies)
+    c.fail("bodies", std::to_string(s.bodies.size()) + " bodies; allowed: at most " + std::to_string(kMaxBodies));
+
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    const BodyParams& b = s.bodies[i];
+    auto k = [i](const char* leaf) { return body_key(i, leaf); };
+    if (auto_layers > 0) {
+      check_layers(c, k("particle_layers"), b.particle_layers, auto_layers, s);
+    } else if (b.particle_layers != 0) {
+      c.range(k("particle_layers"), b.particle_layers, kLayers, ", or auto");
+    }
+    // Resolution: a body must be several particles across (diameter >= 8 dp, height >= 4 dp).
+    if (dp_ok && c.ok(k("diameter_m")) && c.ok(k("height_m")) &&
+        (b.diameter_m < kDiameterMinSpacings * dp || b.height_m < kHeightMinSpacings * dp)) {
+      const double dp_max = std::min(b.diameter_m / kDiameterMinSpacings, b.height_m / kHeightMinSpacings);
+      c.fail("numerics.particle_spacing_m",
+             "value " + format_number(dp) + " is too coarse for bodies[" + std::to_string(i) + "] '" + b.name +
+                 "' (diameter_m " + format_number(b.diameter_m) + ", height_m " + format_number(b.height_m) +
+                 "; a body needs diameter_m >= 8 and height_m >= 4 particle spacings); allowed: "
+                 "0 < particle_spacing_m <= min(diameter_m/8, height_m/4) = " + format_number(dp_max));
+    }
+    // The footprint circle lies on the bed: d/2 <= x <= bed_x - d/2, same for y.
+    if (c.ok(k("position_xy_m")) && c.ok(k("diameter_m")) && c.ok("domain.bed_size_m[0]") &&
+        c.ok("domain.bed_size_m[1]")) {
+      const double r = 0.5 * b.diameter_m;
+      const double x = b.position_xy_m[0], y = b.position_xy_m[1];
+      if (x - r < 0 || x + r > bed[0] || y - r < 0 || y + r > bed[1]) {
+        auto interval = [r](double side, const char* axis) {
+          return r > side - r ? std::string("none for ") + axis + " (diameter_m wider than the bed)"
+                              : format_number(r) + " <= " + axis + " <= " + format_number(side - r);
+        };
+        c.fail(k("position_xy_m"),
+               "body '" + b.name + "' at [" + format_number(x) + ", " + format_number(y) + "] with diameter_m " +
+                   format_number(b.diameter_m) + " is not inside the bed [0, " + format_number(bed[0]) + "] x [0, " +
+                   format_number(bed[1]) + "]; allowed: " + interval(bed[0], "x") + " and " + interval(bed[1], "y"));
+      }
+    }
+    // Bodies must not intersect: where their height ranges overlap, footprints are disjoint.
+    for (std::size_t j = 0; j < i; ++j) {
+      const BodyParams& o = s.bodies[j];
+      auto ko = [j](const char* leaf) { return body_key(j, leaf); };
+      const bool inputs_ok = c.ok(k("position_xy_m")) && c.ok(ko("position_xy_m")) && c.ok(k("diameter_m")) &&
+                             c.ok(ko("diameter_m")) && c.ok(k("height_m")) && c.ok(ko("height_m")) &&
+                             c.ok(k("initial_gap_m")) && c.ok(ko("initial_gap_m"));
+      if (!inputs_ok) continue;
+      const bool same_height = b.initial_gap_m < o.initial_gap_m + o.height_m &&
+                               o.initial_gap_m < b.initial_gap_m + b.height_m;
+      const double dist = std::hypot(b.position_xy_m[0] - o.position_xy_m[0], b.position_xy_m[1] - o.position_xy_m[1]);
+      const double min_dist = 0.5 * (b.diameter_m + o.diameter_m);
+      if (same_height && dist < min_dist)
+        c.fail(k("position_xy_m"), "body '" + b.name + "' overlaps bodies[" + std::to_string(j) + "] '" + o.name +
+                                       "' (axis distance " + format_number(dist) +
+                                       "); allowed: axis distance >= (diameter_m + diameter_m)/2 = " +
+                                       format_number(min_dist) + " for bodies at the same height");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<SceneIssue> scene_issues(const Scene& scene, const std::set<std::string>& skip) {
+  Checker c(skip);
+  check_fields(c, scene);
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) check_body_fields(c, scene, i);
+  check_cross_fields(c, scene);
+  return c.take();
+}
+
+}  // namespace scene_rules
+
+void validate_scene(const Scene& scene) {
+  std::vector<SceneIssue> issues = scene_rules::scene_issues(scene, {});
+  if (!issues.empty()) throw SceneError(scene_rules::scene_file(scene), std::move(issues));
+}
+
+}  // namespace sph

@@ -1,0 +1,31 @@
+# Paper case 4 (Table 3): footpad landing at 8 m/s with a mass of 1.5 kg on TJ-1 regolith.
+# Sources: footpad model of paper §2.2 (Fig. 4: dp = 0.002 m, bed 0.6 x 0.6 x 0.35 m, pad
+# 10 mm above the surface, 0.15 s of physical time); TJ-1 material of paper Table 2 (equal to
+# the scene defaults, written out here); landing velocity and mass of paper Table 3. Footpad
+# diameter 83 mm (paper §2.2, Fig. 3) and height 150 mm (not in the paper: SPEC.md §2 default).
+# Numerics: the SPEC.md §1 defaults (h = 1.7 dp, hyperbolic kernel, ...).
+# Full size: about 15.8 M soil particles; a GPU run.
+name: footpad-case4-v8-m1.5
+material:                      # TJ-1, paper Table 2 (also the defaults)
+  density_kg_m3: 1202
+  youngs_modulus_pa: 3.0e6
+  poisson_ratio: 0.33
+  friction_angle_deg: 40
+  cohesion_pa: 700
+numerics:
+  particle_spacing_m: 0.002
+domain:
+  bed_size_m: [0.6, 0.6, 0.35]
+bodies:
+  - name: footpad
+    shape: cylinder
+    diameter_m: 0.083
+    height_m: 0.15
+    mass_kg: 1.5
+    initial_gap_m: 0.010
+    velocity_m_s: [0, 0, -8]
+    motion: vertical
+run:
+  end_time_s: 0.15
+  timeseries_every_steps: 10
+  snapshot_every_steps: 1000

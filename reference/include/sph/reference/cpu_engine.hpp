@@ -1,0 +1,106 @@
+#pragma once
+// The double-precision CPU reference engine (OpenMP).
+//
+// Time integration, one step of size dt (kick-drift-kick leapfrog with the velocity
+// gradient evaluated at mid-step):
+//   1. v^{n+1/2} = v^n + dt/2 a^n                     (soil; bodies: rigid_body.hpp kick)
+//   2. x^{n+1/2} = x^n + dt/2 v^{n+1/2}               (soil; bodies: drift dt/2)
+//   3. pass A at (x^{n+1/2}, v^{n+1/2}): velocity gradient L (Eqs. 23-24) and drho/dt (15);
+//      rho^{n+1} = rho^n + dt drho/dt; sigma^{n+1} = DP update of sigma^n over dt with L
+//      (drucker_prager.hpp); then R (artificial stress) and c_s from the new state
+//   4. x^{n+1} = x^{n+1/2} + dt/2 v^{n+1/2}
+//   5. pass B at (x^{n+1}, v^{n+1/2}, rho^{n+1}, sigma^{n+1}): a^{n+1} (Eq. 16), body force
+//      and torque (Eqs. 27-28, 30-31)
+//   6. v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
+// dt = C h / (c_s + |v|max), also <= f sqrt(h / |a|max) (SPEC 1), from the state at step start.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sph/physics/material.hpp"
+#include "sph/physics/rigid_body.hpp"
+#include "sph/reference/neighbour_list.hpp"
+#include "sph/run/engine.hpp"
+#include "sph/scene/scene.hpp"
+
+namespace sph::reference {
+
+struct CpuEngineOptions {
+  int threads = 0;                    ///< 0: OpenMP default
+  double skin_ratio = 0.3;            ///< Verlet skin in dp
+  bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
+  bool sort_particles = true;         ///< reorder particles by cell at each list rebuild
+};
+
+/// Per-body state held by the engine.
+struct CpuBody {
+  RigidBodyState<double> state;
+  BodyMotion scene_motion;            ///< motion after release (state.motion is `fixed` while held)
+  Vec3<double> initial_velocity, initial_angular_velocity;
+  Vec3<double> com_body_frame;        ///< centre of mass in the geometry frame (lowest axis point origin)
+  Vec3<double> force, torque;         ///< from the last pass B
+  double geometry_radius, geometry_height;
+  BodyShape shape;
+};
+
+class CpuEngine final : public Engine {
+ public:
+  CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions options = {});
+  ~CpuEngine() override;
+
+  void step() override;
+  StepDiagnostics diagnostics() override;
+  std::vector<BodyDiagnostics> body_diagnostics() override;
+  void copy_particles(ParticleSet& out) override;
+  void release_bodies() override;
+  void set_settling(bool on) override { settling_ = on; }
+
+  double time() const override { return time_; }
+  std::int64_t step_count() const override { return step_; }
+  std::size_t particle_count() const override { return p_.size(); }
+  std::string name() const override { return "cpu-reference"; }
+  std::string precision() const override { return "float64"; }
+  std::string device_description() const override;
+
+  /// Estimated host bytes per particle (state, scratch and neighbour list) at h/dp.
+  static double bytes_per_particle(double smoothing_length_ratio, double skin_ratio = 0.3);
+
+  const ParticleSet& particles() const { return p_; }
+  const std::vector<CpuBody>& bodies() const { return bodies_; }
+  std::size_t neighbour_list_builds() const { return list_builds_; }
+  /// Forces every later neighbour search to use the O(N^2) oracle (tests).
+  void use_brute_force_neighbours(bool on) { brute_force_ = on; }
+
+ private:
+  void compute_time_step();
+  void kick(double half_dt);
+  void drift(double dt);
+  void update_body_particles();
+  void ensure_neighbours();
+  void rebuild_neighbours();
+  void pass_velocity_gradient(double dt);
+  void pass_momentum();
+  void reduce_body_forces();
+
+  Scene scene_;
+  CpuEngineOptions options_;
+  ParticleSet p_;
+  std::vector<CpuBody> bodies_;
+  DruckerPragerMaterial<double> material_;
+  std::vector<double> ax_, ay_, az_;                  // a^n
+  std::vector<double> rxx_, ryy_, rzz_, rxy_, ryz_, rxz_;  // artificial stress R
+  std::vector<double> sound_speed_, density_next_;
+  std::vector<double> x_built_, y_built_, z_built_;   // positions at the last list build
+  std::vector<double> viscous_power_, as_power_;      // per particle, from the last pass B
+  NeighbourList neighbours_;
+  bool brute_force_ = false;
+  bool settling_ = false;
+  std::size_t list_builds_ = 0;
+  double time_ = 0, dt_ = 0, h_ = 0, dp_ = 0, soil_mass_ = 0;
+  std::int64_t step_ = 0;
+  EnergyBudget accumulated_;   // dissipation/work terms only
+  double viscous_power_total_ = 0, as_power_total_ = 0;  // from the last pass B
+  Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
+};
+
+}  // namespace sph::reference

@@ -1,0 +1,377 @@
+#include "sph/reference/cpu_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <omp.h>
+
+#include "sph/bodies/body_geometry.hpp"
+#include "sph/physics/artificial_terms.hpp"
+#include "sph/physics/drucker_prager.hpp"
+
+namespace sph::reference {
+
+namespace {
+
+inline bool is_kind(std::uint8_t k, ParticleKind kind) { return k == static_cast<std::uint8_t>(kind); }
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  if (v.empty()) return;
+  std::vector<T> out(v.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < order.size(); ++i) out[i] = v[order[i]];
+  v.swap(out);
+}
+
+}  // namespace
+
+double CpuEngine::bytes_per_particle(double smoothing_length_ratio, double skin_ratio) {
+  // State (ParticleSet: 21 arrays of ~8 bytes) + engine arrays (a, R, c, rho_next, built
+  // positions, powers: 17 doubles) + permutation scratch, plus the neighbour list:
+  // (4 pi / 3) (2 h/dp + skin)^3 entries of 4 bytes on a lattice, with 30 % headroom for
+  // compression.
+  const double state = 21 * 8 + 17 * 8 + 2 * 8;
+  const double reach = 2.0 * smoothing_length_ratio + skin_ratio;
+  const double neighbours = 4.18879 * reach * reach * reach * 1.3;
+  return state + neighbours * 4.0 + 8.0;
+}
+
+CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions options)
+    : scene_(scene), options_(options), p_(std::move(particles)) {
+  if (options_.threads > 0) omp_set_num_threads(options_.threads);
+  material_ = derived_material(scene_);
+  dp_ = scene_.numerics.particle_spacing_m;
+  h_ = scene_.smoothing_length_m();
+  brute_force_ = scene_.numerics.neighbour_search == NeighbourSearch::brute_force;
+  const std::size_t n = p_.size();
+  for (auto* v : {&ax_, &ay_, &az_, &rxx_, &ryy_, &rzz_, &rxy_, &ryz_, &rxz_, &sound_speed_, &density_next_})
+    v->assign(n, 0.0);
+  const double c0 = p_wave_speed(material_, scene_.material.density_kg_m3);
+  std::fill(sound_speed_.begin(), sound_speed_.end(), c0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_kind(p_.kind[i], ParticleKind::soil)) soil_mass_ += p_.mass[i];
+
+  // Bodies: mass properties from the geometry, centre of mass from the placement.
+  const double z_surface = std::floor(scene_.domain.bed_size_m[2] / dp_ + 0.5) * dp_;
+  for (const BodyParams& b : scene_.bodies) {
+    const BodyGeometry geom = BodyGeometry::from(b);
+    const MassProperties mp = mass_properties(geom, b.mass_kg);
+    CpuBody body{};
+    body.state.mass = b.mass_kg;
+    body.state.inertia_body = mp.principal_inertia;
+    body.com_body_frame = mp.centre_of_mass;
+    body.state.position = Vec3<double>{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m} +
+                          mp.centre_of_mass;
+    body.initial_velocity = {b.velocity_m_s[0], b.velocity_m_s[1], b.velocity_m_s[2]};
+    body.initial_angular_velocity = {b.angular_velocity_rad_s[0], b.angular_velocity_rad_s[1],
+                                     b.angular_velocity_rad_s[2]};
+    body.scene_motion = b.motion;
+    body.state.motion = b.motion;
+    body.state.velocity = body.initial_velocity;
+    body.state.angular_velocity = body.initial_angular_velocity;
+    if (b.motion == BodyMotion::vertical) {
+      body.state.velocity.x = body.state.velocity.y = 0;
+      body.state.angular_velocity = {};
+    }
+    if (b.motion == BodyMotion::fixed) {
+      body.state.velocity = {};
+      body.state.angular_velocity = {};
+    }
+    body.geometry_radius = geom.radius;
+    body.geometry_height = geom.height;
+    body.shape = b.shape;
+    bodies_.push_back(body);
+  }
+  update_body_particles();
+  rebuild_neighbours();
+  // Initial state: R and c from the initial stress, a^0 from a first momentum pass.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sym3<double> s{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
+    const Sym3<double> r = artificial_stress(s, p_.density[i], scene_.numerics.artificial_stress_epsilon);
+    rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
+  }
+  pass_momentum();
+  reduce_body_forces();
+}
+
+CpuEngine::~CpuEngine() = default;
+
+std::string CpuEngine::device_description() const {
+  std::ostringstream s;
+  s << "CPU, " << omp_get_max_threads() << " OpenMP threads";
+  return s.str();
+}
+
+void CpuEngine::release_bodies() {
+  for (CpuBody& b : bodies_) {
+    b.state.motion = b.scene_motion;
+    b.state.velocity = b.initial_velocity;
+    b.state.angular_velocity = b.initial_angular_velocity;
+    if (b.scene_motion == BodyMotion::vertical) {
+      b.state.velocity.x = b.state.velocity.y = 0;
+      b.state.angular_velocity = {};
+    }
+    if (b.scene_motion == BodyMotion::fixed) {
+      b.state.velocity = {};
+      b.state.angular_velocity = {};
+    }
+  }
+  update_body_particles();
+}
+
+void CpuEngine::compute_time_step() {
+  // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
+  const std::size_t n = p_.size();
+  double vmax2 = 0, amax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (is_kind(p_.kind[i], ParticleKind::wall)) continue;
+    vmax2 = std::max(vmax2, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+    if (is_kind(p_.kind[i], ParticleKind::soil))
+      amax2 = std::max(amax2, ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
+  }
+  const double g = scene_.numerics.gravity_m_s2;
+  for (const CpuBody& b : bodies_) {
+    const Vec3<double> a = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
+    amax2 = std::max(amax2, norm2(a));
+  }
+  const double c0 = p_wave_speed(material_, scene_.material.density_kg_m3);
+  double dt = scene_.numerics.cfl_number * h_ / (c0 + std::sqrt(vmax2));
+  if (amax2 > 0) dt = std::min(dt, scene_.numerics.force_time_step_factor * std::sqrt(h_ / std::sqrt(amax2)));
+  dt_ = dt;
+}
+
+void CpuEngine::kick(double half_dt) {
+  const std::size_t n = p_.size();
+  const double damping = settling_ ? std::exp(-scene_.initial_state.settling_damping_per_s * half_dt) : 1.0;
+  double removed = 0;
+#pragma omp parallel for schedule(static) reduction(+ : removed)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
+    double vx = p_.vx[i] + half_dt * ax_[i], vy = p_.vy[i] + half_dt * ay_[i], vz = p_.vz[i] + half_dt * az_[i];
+    if (settling_) {
+      const double e0 = vx * vx + vy * vy + vz * vz;
+      vx *= damping; vy *= damping; vz *= damping;
+      removed += 0.5 * p_.mass[i] * (1.0 - damping * damping) * e0;
+    }
+    p_.vx[i] = vx; p_.vy[i] = vy; p_.vz[i] = vz;
+  }
+  accumulated_.damping_removed += removed;
+  const Vec3<double> gravity{0.0, 0.0, -scene_.numerics.gravity_m_s2};
+  for (CpuBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, half_dt);
+  // Impulses for the momentum check: same half-step weights as the velocities.
+  wall_impulse_ += half_dt * wall_force_;
+  double body_mass = 0;
+  for (const CpuBody& b : bodies_)
+    if (b.state.motion != BodyMotion::fixed) body_mass += b.state.mass;
+  gravity_impulse_ += half_dt * (soil_mass_ + body_mass) * gravity;
+  update_body_particles();
+}
+
+void CpuEngine::drift(double dt) {
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
+    p_.x[i] += dt * p_.vx[i];
+    p_.y[i] += dt * p_.vy[i];
+    p_.z[i] += dt * p_.vz[i];
+  }
+  for (CpuBody& b : bodies_) sph::drift(b.state, dt);
+  update_body_particles();
+}
+
+void CpuEngine::update_body_particles() {
+  if (bodies_.empty()) return;
+  const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_kind(p_.kind[i], ParticleKind::body)) continue;
+    const RigidBodyState<double>& b = bodies_[static_cast<std::size_t>(p_.body_id[i])].state;
+    const Vec3<double> r = rotate(b.orientation, Vec3<double>{p_.body_rx[i], p_.body_ry[i], p_.body_rz[i]});
+    const Vec3<double> x = b.position + r;
+    const Vec3<double> v = point_velocity(b, x);
+    p_.x[i] = x.x; p_.y[i] = x.y; p_.z[i] = x.z;
+    p_.vx[i] = v.x; p_.vy[i] = v.y; p_.vz[i] = v.z;
+  }
+}
+
+void CpuEngine::ensure_neighbours() {
+  // Valid while no particle has moved more than skin/2 since the build.
+  const double half_skin = 0.5 * options_.skin_ratio * dp_;
+  const std::size_t n = p_.size();
+  double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - x_built_[i], dy = p_.y[i] - y_built_[i], dz = p_.z[i] - z_built_[i];
+    max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
+  }
+  if (max_d2 > half_skin * half_skin) rebuild_neighbours();
+}
+
+void CpuEngine::rebuild_neighbours() {
+  const double radius = 2.0 * h_ + options_.skin_ratio * dp_;
+  if (options_.sort_particles && !brute_force_) {
+    const PositionArrays pos{p_.x.data(), p_.y.data(), p_.z.data(), p_.size()};
+    const std::vector<std::uint32_t> order = spatial_order(pos, CellGrid::covering(pos, radius));
+    auto apply = [&order](auto& v) { permute(v, order); };
+    apply(p_.x); apply(p_.y); apply(p_.z); apply(p_.vx); apply(p_.vy); apply(p_.vz);
+    apply(p_.mass); apply(p_.density); apply(p_.sxx); apply(p_.syy); apply(p_.szz);
+    apply(p_.sxy); apply(p_.syz); apply(p_.sxz); apply(p_.plastic_strain); apply(p_.kind);
+    apply(p_.body_id); apply(p_.id); apply(p_.body_rx); apply(p_.body_ry); apply(p_.body_rz);
+    apply(ax_); apply(ay_); apply(az_); apply(rxx_); apply(ryy_); apply(rzz_);
+    apply(rxy_); apply(ryz_); apply(rxz_); apply(sound_speed_);
+  }
+  const PositionArrays pos{p_.x.data(), p_.y.data(), p_.z.data(), p_.size()};
+  if (brute_force_)
+    neighbours_.build_brute_force(pos, radius);
+  else
+    neighbours_.build_cell_list(pos, radius);
+  x_built_ = p_.x;
+  y_built_ = p_.y;
+  z_built_ = p_.z;
+  ++list_builds_;
+}
+
+void CpuEngine::reduce_body_forces() {
+  // F = sum_k m_k a_k over the body's particles (Eqs. 30-31), torque about R0 (Eq. 28).
+  const std::size_t nb = bodies_.size();
+  const std::size_t n = p_.size();
+  std::vector<double> sums(nb * 6 + 3, 0.0);  // per body F, tau; then the wall force
+  const int threads = omp_get_max_threads();
+  std::vector<std::vector<double>> partial(static_cast<std::size_t>(threads), sums);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<double>& s = partial[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t k = p_.kind[i];
+      const Vec3<double> f{p_.mass[i] * ax_[i], p_.mass[i] * ay_[i], p_.mass[i] * az_[i]};
+      if (is_kind(k, ParticleKind::body)) {
+        const std::size_t b = static_cast<std::size_t>(p_.body_id[i]);
+        const Vec3<double> r = Vec3<double>{p_.x[i], p_.y[i], p_.z[i]} - bodies_[b].state.position;
+        const Vec3<double> t = cross(r, f);
+        s[6 * b + 0] += f.x; s[6 * b + 1] += f.y; s[6 * b + 2] += f.z;
+        s[6 * b + 3] += t.x; s[6 * b + 4] += t.y; s[6 * b + 5] += t.z;
+      } else if (is_kind(k, ParticleKind::wall)) {
+        s[6 * nb + 0] += f.x; s[6 * nb + 1] += f.y; s[6 * nb + 2] += f.z;
+      }
+    }
+  }
+  for (const auto& s : partial)  // fixed order: deterministic for a given thread count
+    for (std::size_t k = 0; k < sums.size(); ++k) sums[k] += s[k];
+  for (std::size_t b = 0; b < nb; ++b) {
+    bodies_[b].force = {sums[6 * b], sums[6 * b + 1], sums[6 * b + 2]};
+    bodies_[b].torque = {sums[6 * b + 3], sums[6 * b + 4], sums[6 * b + 5]};
+  }
+  // The walls' action on the rest is minus the rest's action on the walls.
+  wall_force_ = {-sums[6 * nb], -sums[6 * nb + 1], -sums[6 * nb + 2]};
+}
+
+void CpuEngine::step() {
+  compute_time_step();
+  const double dt = dt_;
+  const double viscous_before = viscous_power_total_, as_before = as_power_total_;
+  kick(0.5 * dt);
+  drift(0.5 * dt);
+  ensure_neighbours();
+  pass_velocity_gradient(dt);
+  drift(0.5 * dt);
+  ensure_neighbours();
+  pass_momentum();
+  reduce_body_forces();
+  kick(0.5 * dt);
+  // Trapezoidal accumulation of the pair-term powers (the kicks use the same weights).
+  accumulated_.viscous_dissipated += 0.5 * dt * (viscous_before + viscous_power_total_);
+  accumulated_.artificial_stress_work += 0.5 * dt * (as_before + as_power_total_);
+  time_ += dt;
+  ++step_;
+  const double vmax_allowed = 1e3 * p_wave_speed(material_, scene_.material.density_kg_m3);
+  for (const CpuBody& b : bodies_)
+    if (!std::isfinite(b.state.position.z) || norm(b.state.velocity) > vmax_allowed) {
+      std::ostringstream s;
+      s << "the simulation became unstable at step " << step_ << " (t = " << time_
+        << " s): body velocity is not finite or above 1000 c_s; reduce numerics.cfl_number";
+      throw std::runtime_error(s.str());
+    }
+}
+
+StepDiagnostics CpuEngine::diagnostics() {
+  StepDiagnostics d;
+  d.step = step_;
+  d.time_s = time_;
+  d.dt_s = dt_;
+  const double g = scene_.numerics.gravity_m_s2;
+  const std::size_t n = p_.size();
+  double ke = 0, pe = 0, el = 0, vmax2 = 0, px = 0, py = 0, pz = 0;
+  bool finite = true;
+#pragma omp parallel for schedule(static) reduction(+ : ke, pe, el, px, py, pz) reduction(max : vmax2) \
+    reduction(&& : finite)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sym3<double> s{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
+    el += p_.mass[i] / p_.density[i] * elastic_energy_density(s, material_);
+    if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
+    const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    finite = finite && std::isfinite(v2) && std::isfinite(p_.szz[i]);
+    ke += 0.5 * p_.mass[i] * v2;
+    pe += p_.mass[i] * g * p_.z[i];
+    px += p_.mass[i] * p_.vx[i];
+    py += p_.mass[i] * p_.vy[i];
+    pz += p_.mass[i] * p_.vz[i];
+    vmax2 = std::max(vmax2, v2);
+  }
+  if (!finite) {
+    std::ostringstream s;
+    s << "the simulation became unstable at step " << step_ << " (t = " << time_
+      << " s): a soil particle has a non-finite velocity or stress; reduce numerics.cfl_number";
+    throw std::runtime_error(s.str());
+  }
+  d.energy = accumulated_;
+  d.energy.kinetic_soil = ke;
+  d.energy.gravitational = pe;
+  d.energy.elastic = el;
+  d.momentum = {px, py, pz};
+  d.bodies = body_diagnostics();
+  for (const CpuBody& b : bodies_) {
+    const Vec3<double> w_b = rotate_inverse(b.state.orientation, b.state.angular_velocity);
+    d.energy.kinetic_bodies += 0.5 * b.state.mass * norm2(b.state.velocity) +
+                               0.5 * (b.state.inertia_body.x * w_b.x * w_b.x + b.state.inertia_body.y * w_b.y * w_b.y +
+                                      b.state.inertia_body.z * w_b.z * w_b.z);
+    d.energy.gravitational += b.state.mass * g * b.state.position.z;
+    d.momentum += b.state.mass * b.state.velocity;
+    vmax2 = std::max(vmax2, norm2(b.state.velocity));
+  }
+  d.max_speed = std::sqrt(vmax2);
+  d.wall_impulse = wall_impulse_;
+  d.gravity_impulse = gravity_impulse_;
+  return d;
+}
+
+std::vector<BodyDiagnostics> CpuEngine::body_diagnostics() {
+  const double g = scene_.numerics.gravity_m_s2;
+  std::vector<BodyDiagnostics> out;
+  for (const CpuBody& b : bodies_) {
+    BodyDiagnostics bd;
+    bd.position = b.state.position;
+    bd.velocity = b.state.velocity;
+    bd.angular_velocity = b.state.angular_velocity;
+    bd.orientation = b.state.orientation;
+    bd.force = b.force;
+    bd.torque = b.torque;
+    Vec3<double> acc = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
+    if (b.state.motion == BodyMotion::fixed) acc = {};
+    if (b.state.motion == BodyMotion::vertical) acc.x = acc.y = 0;
+    bd.acceleration = acc;
+    bd.lowest_point_z = lowest_point_z(BodyGeometry{b.shape, b.geometry_radius, b.geometry_height},
+                                       b.state.position, b.state.orientation, b.com_body_frame);
+    out.push_back(bd);
+  }
+  return out;
+}
+
+void CpuEngine::copy_particles(ParticleSet& out) { out = p_; }
+
+}  // namespace sph::reference

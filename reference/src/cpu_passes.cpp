@@ -1,0 +1,121 @@
+// The two neighbour passes of the CPU engine. Each is one OpenMP loop over particles
+// (gather: particle i sums over its neighbours, so no write conflicts) calling the shared
+// pointwise physics of sph/physics/.
+#include <cmath>
+
+#include "sph/physics/artificial_terms.hpp"
+#include "sph/physics/drucker_prager.hpp"
+#include "sph/physics/kernels.hpp"
+#include "sph/physics/pair_terms.hpp"
+#include "sph/reference/cpu_engine.hpp"
+
+namespace sph::reference {
+
+namespace {
+
+inline bool is_kind(std::uint8_t k, ParticleKind kind) { return k == static_cast<std::uint8_t>(kind); }
+
+}  // namespace
+
+void CpuEngine::pass_velocity_gradient(double dt) {
+  const double constrained_modulus = material_.bulk_modulus + 4.0 * material_.shear_modulus / 3.0;
+  const double eps_as = scene_.numerics.artificial_stress_epsilon;
+  const std::size_t n = p_.size();
+  double plastic_work = 0;
+  with_kernel(scene_.numerics.kernel, h_, [&](auto kernel) {
+    const double support2 = kernel.support_radius() * kernel.support_radius();
+#pragma omp parallel for schedule(dynamic, 512) reduction(+ : plastic_work)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = p_.x[i], yi = p_.y[i], zi = p_.z[i];
+      const Vec3<double> vi{p_.vx[i], p_.vy[i], p_.vz[i]};
+      Mat3<double> velocity_gradient;
+      double density_rate = 0;
+      for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
+        const std::uint32_t j = *it;
+        const Vec3<double> x_ij{xi - p_.x[j], yi - p_.y[j], zi - p_.z[j]};
+        const double r2 = norm2(x_ij);
+        if (r2 >= support2 || r2 == 0.0) continue;
+        const Vec3<double> grad_w = kernel.gradient_factor(std::sqrt(r2)) * x_ij;
+        const Vec3<double> v_ij = vi - Vec3<double>{p_.vx[j], p_.vy[j], p_.vz[j]};
+        accumulate_velocity_gradient(velocity_gradient, density_rate, p_.mass[j], p_.density[j], v_ij, grad_w);
+      }
+      const double rho_new = p_.density[i] + dt * density_rate;
+      density_next_[i] = rho_new;
+      const Sym3<double> stress{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
+      const StressUpdate<double> u = drucker_prager_update(stress, velocity_gradient, dt, material_);
+      p_.sxx[i] = u.stress.xx; p_.syy[i] = u.stress.yy; p_.szz[i] = u.stress.zz;
+      p_.sxy[i] = u.stress.xy; p_.syz[i] = u.stress.yz; p_.sxz[i] = u.stress.xz;
+      p_.plastic_strain[i] += u.plastic_strain_increment;
+      plastic_work += p_.mass[i] / p_.density[i] * u.plastic_work_density;
+      const Sym3<double> r = artificial_stress(u.stress, rho_new, eps_as);
+      rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
+      sound_speed_[i] = std::sqrt(constrained_modulus / rho_new);
+    }
+  });
+  p_.density.swap(density_next_);
+  accumulated_.plastic_dissipated += plastic_work;
+}
+
+void CpuEngine::pass_momentum() {
+  const std::size_t n = p_.size();
+  const double g = scene_.numerics.gravity_m_s2;
+  const bool walls = options_.track_wall_reaction;
+  double viscous_total = 0, as_total = 0;
+  with_kernel(scene_.numerics.kernel, h_, [&](auto kernel) {
+    const double support2 = kernel.support_radius() * kernel.support_radius();
+    MomentumParameters<double> prm{};
+    prm.smoothing_length = h_;
+    prm.viscosity_alpha = scene_.numerics.viscosity_alpha;
+    prm.viscosity_beta = scene_.numerics.viscosity_beta;
+    prm.artificial_stress_exponent = scene_.numerics.artificial_stress_exponent;
+    prm.inv_w_dp = 1.0 / kernel.value(dp_);
+    auto point = [this](std::size_t k) {
+      MomentumPoint<double> m;
+      m.position = {p_.x[k], p_.y[k], p_.z[k]};
+      m.velocity = {p_.vx[k], p_.vy[k], p_.vz[k]};
+      m.density = p_.density[k];
+      m.sound_speed = sound_speed_[k];
+      m.stress = {p_.sxx[k], p_.syy[k], p_.szz[k], p_.sxy[k], p_.syz[k], p_.sxz[k]};
+      m.artificial_stress = {rxx_[k], ryy_[k], rzz_[k], rxy_[k], ryz_[k], rxz_[k]};
+      return m;
+    };
+#pragma omp parallel for schedule(dynamic, 512) reduction(+ : viscous_total, as_total)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t ki = p_.kind[i];
+      const bool wall_i = is_kind(ki, ParticleKind::wall);
+      if (wall_i && !walls) {
+        ax_[i] = ay_[i] = az_[i] = 0.0;
+        continue;
+      }
+      const bool body_i = is_kind(ki, ParticleKind::body);
+      const MomentumPoint<double> pi = point(i);
+      Vec3<double> acc{};
+      double viscous = 0, as_power = 0;
+      for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
+        const std::uint32_t j = *it;
+        const std::uint8_t kj = p_.kind[j];
+        // Internal forces of a rigid body cancel; wall-wall pairs move nothing.
+        if (body_i && is_kind(kj, ParticleKind::body) && p_.body_id[j] == p_.body_id[i]) continue;
+        if (wall_i && is_kind(kj, ParticleKind::wall)) continue;
+        const Vec3<double> x_ij{pi.position.x - p_.x[j], pi.position.y - p_.y[j], pi.position.z - p_.z[j]};
+        const double r2 = norm2(x_ij);
+        if (r2 >= support2 || r2 == 0.0) continue;
+        const double r = std::sqrt(r2);
+        const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
+        const MomentumPair<double> pair = momentum_pair(pi, point(j), p_.mass[j], kernel.value(r), grad_w, prm);
+        acc += pair.acceleration;
+        viscous += pair.viscous_power;
+        as_power += pair.artificial_stress_power;
+      }
+      // Gravity acts on soil here; bodies get M g in their own equation of motion.
+      if (is_kind(ki, ParticleKind::soil)) acc.z -= g;
+      ax_[i] = acc.x; ay_[i] = acc.y; az_[i] = acc.z;
+      viscous_total += p_.mass[i] * viscous;
+      as_total += p_.mass[i] * as_power;
+    }
+  });
+  viscous_power_total_ = -viscous_total;  // dissipated = -(work done on particles)
+  as_power_total_ = -as_total;
+}
+
+}  // namespace sph::reference

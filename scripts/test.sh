@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Set up a fresh Debian 12 machine and run the test suite:
+#   bash scripts/test.sh
+# Installs the Debian packages (scripts/install-deps.sh), builds the Release preset and runs
+# ctest by label: unit, verification, then slow. SPH_TEST_LABELS overrides the label list.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+cmake --preset default
+cmake --build --preset default -j "$jobs"
+labels=${SPH_TEST_LABELS:-"unit verification slow gpu"}
+status=0
+for label in $labels; do
+  echo "=== ctest -L ^${label}\$ ==="
+  ctest --preset default -L "^${label}\$" -j "$jobs" || status=1
+done
+exit $status

@@ -1,0 +1,20 @@
+# Tests. Every executable gets exactly one ctest label:
+#   unit          fast unit tests (seconds)
+#   verification  analytic/physics checks against SPEC.md section 4 (tens of seconds)
+#   slow          long runs (minutes); run by CI after the others
+#   gpu           GPU-against-reference tests (skip without a GPU unless SPH_REQUIRE_GPU=1)
+function(sph_add_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  sph_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(dir unit physics input engine)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,51 @@
+// SPEC 4: momentum of soil + body + walls is conserved to round-off in a short impact, and
+// the body force equals m (g - a) (up to the sign convention: a = F/M + g).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sph/particles/generate.hpp"
+#include "sph/reference/cpu_engine.hpp"
+#include "test_scenes.hpp"
+#include "tolerances.hpp"
+
+namespace {
+
+TEST(Conservation, MomentumOfSoilBodyAndWallsInAnImpact) {
+  // A free (6-DOF) body hitting the bed obliquely while spinning, so that every component
+  // of the momentum and every pair kind (soil-soil, soil-body, soil-wall, body-wall) acts.
+  sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::free, {0.4, -0.2, -3.0});
+  scene.bodies[0].angular_velocity_rad_s = {0.0, 5.0, 20.0};
+  sph::reference::CpuEngineOptions options;
+  options.track_wall_reaction = true;
+  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene), options);
+  engine.release_bodies();
+  const sph::StepDiagnostics d0 = engine.diagnostics();
+  double force_scale = 0;
+  for (int s = 0; s < 150; ++s) {
+    engine.step();
+    force_scale = std::max(force_scale, sph::norm(engine.bodies()[0].force));
+  }
+  const sph::StepDiagnostics d = engine.diagnostics();
+  ASSERT_GT(force_scale, 1.0) << "the body must have hit the soil";
+  // Change of momentum = impulse of gravity + impulse of the walls on the rest.
+  const sph::Vec3<double> residual = d.momentum - d0.momentum - d.gravity_impulse - d.wall_impulse;
+  // Scale: the impulses exchanged (force scale x time); round-off accumulates over ~1e5
+  // pair terms a step for 150 steps.
+  const double scale = force_scale * d.time_s + sph::norm(d0.momentum);
+  EXPECT_LT(sph::norm(residual) / scale, sph::test::kMomentumRoundOff)
+      << "residual " << residual.x << " " << residual.y << " " << residual.z;
+}
+
+TEST(Conservation, BodyForceEqualsMassTimesGMinusAcceleration) {
+  sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::vertical, {0.0, 0.0, -3.0});
+  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene));
+  engine.release_bodies();
+  for (int s = 0; s < 60; ++s) engine.step();
+  const auto b = engine.body_diagnostics()[0];
+  const double m = scene.bodies[0].mass_kg, g = scene.numerics.gravity_m_s2;
+  ASSERT_GT(b.force.z, 0.5);
+  EXPECT_NEAR(b.force.z, m * (g + b.acceleration.z), 1e-12 * std::fabs(b.force.z));
+}
+
+}  // namespace

@@ -1,0 +1,111 @@
+#pragma once
+// The single place where verification tolerances live. Every tolerance used by a test is a
+// named constant here, with the reason for its value. Tests must not invent literals.
+//
+// Conventions
+//   * "relative" tolerances are |actual - expected| / |expected|.
+//   * A number that SPEC.md prints with d decimals is compared "to the printed digits", i.e.
+//     within half a unit of its last printed digit: printed_digits(d) = 0.5 * 10^-d (absolute,
+//     in the unit in which SPEC prints it). Where SPEC also gives a relative tolerance (e.g. the
+//     0.5 % of the single-material-point tests) both are stated in the test.
+#include <limits>
+
+namespace sph::verification::tol {
+
+// ---------------------------------------------------------------------------------------------
+// Floating-point round-off
+// ---------------------------------------------------------------------------------------------
+
+/// Machine epsilon of double (2^-52 = 2.22e-16).
+constexpr double kDoubleEps = std::numeric_limits<double>::epsilon();
+/// Machine epsilon of float (2^-23 = 1.19e-7).
+constexpr double kFloatEps = static_cast<double>(std::numeric_limits<float>::epsilon());
+
+/// Round-off of a short chain of double operations (a sum of a handful of terms, a deviator,
+/// a shift of three diagonal entries): each rounding contributes at most eps/2 of the stress
+/// scale, and such a chain has of the order of ten of them; 16 eps is a safe bound that is still
+/// thirteen orders of magnitude below any physical effect. Used e.g. for "I1 returns to the apex
+/// exactly (to round-off)".
+constexpr double kDoubleFewUlps = 16.0 * kDoubleEps;
+
+/// Round-off of a longer double computation (a 3x3 eigen-decomposition by Jacobi sweeps,
+/// recomposition V diag V^T, an O(100)-term lattice sum): ~ 64 roundings of the scale, the same
+/// factor sph::yield_tolerance uses for "on the yield surface".
+constexpr double kDoubleManyUlps = 64.0 * kDoubleEps;
+
+/// Float instantiation against double for a kernel evaluation: the float path rounds its input
+/// (r/h), alpha_D and about six multiply-adds, each to eps_f/2 = 6e-8 relative, so the error is
+/// below ~8 eps_f = 9.5e-7 of the kernel's scale; the brief asks for 1e-6.
+constexpr double kFloatVsDouble = 1e-6;
+
+// ---------------------------------------------------------------------------------------------
+// Numerical methods inside the tests
+// ---------------------------------------------------------------------------------------------
+
+/// Radial quadrature of a kernel (composite Gauss-Legendre, panels aligned with the polynomial
+/// pieces, so exact for these piecewise polynomials up to round-off ~ 1e-15): SPEC §4
+/// "to quadrature accuracy"; the brief asks for 1e-10.
+constexpr double kQuadrature = 1e-10;
+
+/// Central finite difference (W(r+d) - W(r-d))/(2d) with d = 1e-5 h: truncation error
+/// d^2 W'''/6 ~ 1e-11 relative, cancellation eps W / d ~ 2e-11 relative. 1e-6 (the brief) leaves
+/// ample margin while still catching any wrong factor or wrong power of h.
+constexpr double kFiniteDifferenceGradient = 1e-6;
+
+/// Eigen-decomposition residual ||A V - V diag(lambda)|| / ||A|| and orthogonality
+/// ||V^T V - I||: Jacobi is backward stable, a few hundred ulps at most; the brief asks 1e-12.
+constexpr double kEigenResidual = 1e-12;
+
+/// Mixed stress control in the single-material-point driver: the unknown strain rates are
+/// iterated until |sigma_controlled - target| < kMaterialPointSolve * stress scale (the brief).
+constexpr double kMaterialPointSolve = 1e-9;
+
+// ---------------------------------------------------------------------------------------------
+// SPEC.md §4 tolerances
+// ---------------------------------------------------------------------------------------------
+
+/// SPEC §4: single-material-point tests within 0.5 %.
+constexpr double kSpecConstitutive = 5e-3;
+
+/// SPEC §4 rigid-body closed form: z_max within 1e-4 relative.
+constexpr double kRigidBodyClosedForm = 1e-4;
+
+/// SPEC §4 SPH level: geostatic column sigma_v = rho0 g d within 2 % (lattice/boundary effects
+/// of an SPH column; used by the engine tests).
+constexpr double kGeostatic = 0.02;
+
+/// SPEC §4 SPH level: P-wave speed within 3 % (front position picked on a smeared SPH front;
+/// used by the engine tests).
+constexpr double kPWaveSpeed = 0.03;
+
+/// Half a unit of the last printed digit of a SPEC number printed with `decimals` decimals
+/// (absolute, in the unit SPEC prints it in): "to the printed digits".
+constexpr double printed_digits(int decimals) {
+  double u = 0.5;
+  for (int i = 0; i < decimals; ++i) u /= 10.0;
+  return u;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Convergence and conservation
+// ---------------------------------------------------------------------------------------------
+
+/// Observed order of a second-order scheme (midpoint stress update, kick-drift-kick): the ratio
+/// of errors at dt and dt/2 is 4 asymptotically; 1.8 allows for pre-asymptotic terms at the
+/// coarse steps used and still tells a second-order method from a first-order one (order 1).
+constexpr double kSecondOrderMin = 1.8;
+
+/// Observed order of a first-order scheme: 1 asymptotically; 0.9 allows for pre-asymptotic terms.
+constexpr double kFirstOrderMin = 0.9;
+
+/// Torque-free rotation: relative drift of |L| and kinetic energy over the run (the brief).
+constexpr double kRigidBodyConservation = 1e-6;
+
+/// DP simple shear at the plateau: d eps_p_bar = d gamma / sqrt(3) holds when the whole
+/// deviatoric strain increment is plastic. The departures are (i) the Jaumann normal stresses,
+/// whose share of sqrt(J2) is ~ (tau/G)^2 ~ 1e-4 for TJ-1 at p0 = 10 kPa, and (ii) the elastic
+/// part of the increment while the deviator still turns, ~ tau/G ~ 1 %; "within a few %" (the
+/// brief): 2 %.
+constexpr double kPlateauPlasticStrain = 0.02;
+
+}  // namespace sph::verification::tol
