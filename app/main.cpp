@@ -17,6 +17,7 @@
 #include "sph/reference/cpu_engine.hpp"
 #include "sph/run/run_driver.hpp"
 #include "sph/scene/scene_loader.hpp"
+#include "sph/solver/gpu_engine.hpp"
 
 namespace {
 
@@ -29,14 +30,6 @@ double available_memory_bytes() {
   while (f >> key >> value >> unit)
     if (key == "MemAvailable:") return value * 1024.0;
   return 0;
-}
-
-bool gpu_engine_built() {
-#ifdef SPH_WITH_CUDA
-  return true;
-#else
-  return false;
-#endif
 }
 
 std::string default_output_directory(const std::string& scene_name) {
@@ -66,24 +59,34 @@ int command_run(const std::string& path, std::string output, const std::string& 
   const double memory = available_memory_bytes();
   sph::Scene scene;
   std::string note;
-  const bool gpu_available = false;  // the GPU engine arrives with issue 3
-  if (engine_choice == "gpu") {
-    std::fprintf(stderr,
-                 "sph: --engine gpu: this build has no GPU engine (it is %s); use --engine cpu or auto\n",
-                 gpu_engine_built() ? "built but no usable GPU was found" : "not built yet");
+  std::string why_no_gpu;
+  const bool gpu_ok = engine_choice != "cpu" && sph::solver::gpu_usable(&why_no_gpu);
+  if (engine_choice == "gpu" && !gpu_ok) {
+    std::fprintf(stderr, "sph: --engine gpu: %s; use --engine cpu or auto\n", why_no_gpu.c_str());
     return 3;
   }
-  note = engine_choice == "auto" ? "auto: no GPU engine in this build, using the CPU reference engine"
-                                 : "cpu: requested";
+  const bool use_gpu = gpu_ok;
+  if (engine_choice == "auto")
+    note = use_gpu ? "auto: using the GPU (" + sph::solver::gpu_description() + ")"
+                   : "auto: " + why_no_gpu + "; using the CPU reference engine";
+  else
+    note = engine_choice + ": requested";
+  const double engine_memory = use_gpu ? sph::solver::gpu_free_memory_bytes() : memory;
+  const double bytes_per_particle =
+      use_gpu ? sph::solver::gpu_bytes_per_particle(sph::solver::GpuPrecision::float32)
+              : sph::reference::CpuEngine::bytes_per_particle(1.7);
   try {
     if (path.empty()) {
-      scene = sph::app::builtin_default_scene(gpu_available, memory);
+      scene = sph::app::builtin_default_scene(use_gpu, engine_memory);
       sph::validate_scene(scene);
     } else {
       scene = sph::load_scene(path);
     }
-    sph::check_memory(scene, sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio),
-                      memory > 0 ? 0.9 * memory : 1e18, "cpu-reference");
+    const double per_particle = use_gpu ? bytes_per_particle
+                                        : sph::reference::CpuEngine::bytes_per_particle(
+                                              scene.numerics.smoothing_length_ratio);
+    sph::check_memory(scene, per_particle, engine_memory > 0 ? 0.9 * engine_memory : 1e18,
+                      use_gpu ? "gpu" : "cpu-reference");
   } catch (const sph::SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
@@ -104,14 +107,19 @@ int command_run(const std::string& path, std::string output, const std::string& 
     const sph::ParticleCounts counts = sph::count_particles(scene);
     std::fprintf(stderr, "sph: %zu particles (%zu soil, %zu wall, %zu body)\n", counts.total(), counts.soil,
                  counts.wall, counts.body);
-    sph::reference::CpuEngineOptions options;
-    options.threads = threads;
-    sph::reference::CpuEngine engine(scene, sph::generate_particles(scene), options);
+    std::unique_ptr<sph::Engine> engine;
+    if (use_gpu) {
+      engine = sph::solver::make_gpu_engine(scene, sph::generate_particles(scene));
+    } else {
+      sph::reference::CpuEngineOptions options;
+      options.threads = threads;
+      engine = std::make_unique<sph::reference::CpuEngine>(scene, sph::generate_particles(scene), options);
+    }
     sph::RunOptions run_options;
     run_options.output_directory = output;
     run_options.quiet = quiet;
     run_options.engine_choice_note = note;
-    const sph::RunResult r = sph::run_simulation(scene, counts, engine, *directory, run_options);
+    const sph::RunResult r = sph::run_simulation(scene, counts, *engine, *directory, run_options);
     if (!r.completed) {
       std::fprintf(stderr, "sph: run FAILED: %s\nsph: partial outputs in %s are marked incomplete (see FAILED)\n",
                    r.message.c_str(), output.c_str());

@@ -22,22 +22,26 @@ void CpuEngine::pass_velocity_gradient(double dt) {
   const double eps_as = scene_.numerics.artificial_stress_epsilon;
   const std::size_t n = p_.size();
   double plastic_work = 0;
+  std::vector<KinematicRecord>& records = kinematic_records_;
+  records.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    records[i] = {{p_.x[i], p_.y[i], p_.z[i]}, {p_.vx[i], p_.vy[i], p_.vz[i]}, p_.mass[i], p_.density[i]};
   with_kernel(scene_.numerics.kernel, h_, [&](auto kernel) {
     const double support2 = kernel.support_radius() * kernel.support_radius();
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : plastic_work)
     for (std::size_t i = 0; i < n; ++i) {
-      const double xi = p_.x[i], yi = p_.y[i], zi = p_.z[i];
-      const Vec3<double> vi{p_.vx[i], p_.vy[i], p_.vz[i]};
+      const KinematicRecord ri = records[i];
       Mat3<double> velocity_gradient;
       double density_rate = 0;
       for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
-        const std::uint32_t j = *it;
-        const Vec3<double> x_ij{xi - p_.x[j], yi - p_.y[j], zi - p_.z[j]};
+        const KinematicRecord& rj = records[*it];
+        const Vec3<double> x_ij = ri.position - rj.position;
         const double r2 = norm2(x_ij);
         if (r2 >= support2 || r2 == 0.0) continue;
         const Vec3<double> grad_w = kernel.gradient_factor(std::sqrt(r2)) * x_ij;
-        const Vec3<double> v_ij = vi - Vec3<double>{p_.vx[j], p_.vy[j], p_.vz[j]};
-        accumulate_velocity_gradient(velocity_gradient, density_rate, p_.mass[j], p_.density[j], v_ij, grad_w);
+        accumulate_velocity_gradient(velocity_gradient, density_rate, rj.mass, rj.density, ri.velocity - rj.velocity,
+                                     grad_w);
       }
       const double rho_new = p_.density[i] + dt * density_rate;
       density_next_[i] = rho_new;
@@ -69,40 +73,49 @@ void CpuEngine::pass_momentum() {
     prm.viscosity_beta = scene_.numerics.viscosity_beta;
     prm.artificial_stress_exponent = scene_.numerics.artificial_stress_exponent;
     prm.inv_w_dp = 1.0 / kernel.value(dp_);
-    auto point = [this](std::size_t k) {
-      MomentumPoint<double> m;
-      m.position = {p_.x[k], p_.y[k], p_.z[k]};
-      m.velocity = {p_.vx[k], p_.vy[k], p_.vz[k]};
-      m.density = p_.density[k];
-      m.sound_speed = sound_speed_[k];
-      m.stress = {p_.sxx[k], p_.syy[k], p_.szz[k], p_.sxy[k], p_.syz[k], p_.sxz[k]};
-      m.artificial_stress = {rxx_[k], ryy_[k], rzz_[k], rxy_[k], ryz_[k], rxz_[k]};
-      return m;
-    };
+    std::vector<MomentumRecord>& records = momentum_records_;
+    records.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      MomentumRecord& r = records[k];
+      r.point.position = {p_.x[k], p_.y[k], p_.z[k]};
+      r.point.velocity = {p_.vx[k], p_.vy[k], p_.vz[k]};
+      r.point.density = p_.density[k];
+      r.point.sound_speed = sound_speed_[k];
+      r.point.stress = {p_.sxx[k], p_.syy[k], p_.szz[k], p_.sxy[k], p_.syz[k], p_.sxz[k]};
+      r.point.artificial_stress = {rxx_[k], ryy_[k], rzz_[k], rxy_[k], ryz_[k], rxz_[k]};
+      r.mass = p_.mass[k];
+      r.body_id = p_.body_id[k];
+      r.kind = p_.kind[k];
+      r.tensile = rxx_[k] != 0.0 || ryy_[k] != 0.0 || rzz_[k] != 0.0 || rxy_[k] != 0.0 || ryz_[k] != 0.0 ||
+                  rxz_[k] != 0.0;
+    }
 #pragma omp parallel for schedule(dynamic, 512) reduction(+ : viscous_total, as_total)
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint8_t ki = p_.kind[i];
+      const MomentumRecord& ri = records[i];
+      const std::uint8_t ki = ri.kind;
       const bool wall_i = is_kind(ki, ParticleKind::wall);
       if (wall_i && !walls) {
         ax_[i] = ay_[i] = az_[i] = 0.0;
         continue;
       }
       const bool body_i = is_kind(ki, ParticleKind::body);
-      const MomentumPoint<double> pi = point(i);
       Vec3<double> acc{};
       double viscous = 0, as_power = 0;
       for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
-        const std::uint32_t j = *it;
-        const std::uint8_t kj = p_.kind[j];
+        const MomentumRecord& rj = records[*it];
+        const std::uint8_t kj = rj.kind;
         // Internal forces of a rigid body cancel; wall-wall pairs move nothing.
-        if (body_i && is_kind(kj, ParticleKind::body) && p_.body_id[j] == p_.body_id[i]) continue;
+        if (body_i && is_kind(kj, ParticleKind::body) && rj.body_id == ri.body_id) continue;
         if (wall_i && is_kind(kj, ParticleKind::wall)) continue;
-        const Vec3<double> x_ij{pi.position.x - p_.x[j], pi.position.y - p_.y[j], pi.position.z - p_.z[j]};
+        const Vec3<double> x_ij = ri.point.position - rj.point.position;
         const double r2 = norm2(x_ij);
         if (r2 >= support2 || r2 == 0.0) continue;
         const double r = std::sqrt(r2);
         const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
-        const MomentumPair<double> pair = momentum_pair(pi, point(j), p_.mass[j], kernel.value(r), grad_w, prm);
+        // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
+        const double w = ri.tensile || rj.tensile ? kernel.value(r) : 0.0;
+        const MomentumPair<double> pair = momentum_pair(ri.point, rj.point, rj.mass, w, grad_w, prm);
         acc += pair.acceleration;
         viscous += pair.viscous_power;
         as_power += pair.artificial_stress_power;
@@ -110,8 +123,8 @@ void CpuEngine::pass_momentum() {
       // Gravity acts on soil here; bodies get M g in their own equation of motion.
       if (is_kind(ki, ParticleKind::soil)) acc.z -= g;
       ax_[i] = acc.x; ay_[i] = acc.y; az_[i] = acc.z;
-      viscous_total += p_.mass[i] * viscous;
-      as_total += p_.mass[i] * as_power;
+      viscous_total += ri.mass * viscous;
+      as_total += ri.mass * as_power;
     }
   });
   viscous_power_total_ = -viscous_total;  // dissipated = -(work done on particles)

@@ -46,7 +46,7 @@ TEST(Generation, GeostaticStressAndMass) {
 TEST(Generation, BodyShellIsInsideTheBodyAndThickEnough) {
   const sph::Scene s = sph::test::small_impact(0.004, 0.06, sph::BodyMotion::vertical, {0, 0, -1});
   const sph::ParticleSet p = sph::generate_particles(s);
-  const double z0 = 0.05 + 0.001;  // bed surface + gap
+  const double z0 = s.domain.bed_size_m[2] + s.bodies[0].initial_gap_m;  // bed surface + gap
   double lowest = 1e9;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != static_cast<std::uint8_t>(sph::ParticleKind::body)) continue;

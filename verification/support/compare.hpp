@@ -106,3 +106,15 @@ inline ::testing::AssertionResult relative_l2_close(const std::vector<double>& a
 }
 
 }  // namespace sph::verification
+
+// Names under which the engine and GPU tests (namespace sph::test) call these helpers.
+namespace sph::test {
+using sph::verification::relative_close;
+using sph::verification::relative_l2;
+using sph::verification::within_abs;
+/// Same as sph::verification::relative_l2_close.
+inline ::testing::AssertionResult relative_l2_within(const std::vector<double>& actual,
+                                                     const std::vector<double>& expected, double rel_tol) {
+  return sph::verification::relative_l2_close(actual, expected, rel_tol);
+}
+}  // namespace sph::test

@@ -1,12 +1,19 @@
 #pragma once
 // Small scenes built in code for engine tests (no YAML needed). Every value not set here is
 // the SPEC.md default of scene.hpp.
+#include <cmath>
+
 #include "sph/scene/scene.hpp"
 
 namespace sph::test {
 
-/// A soil-only box: bed (lx, ly, lz) at spacing dp, no bodies.
+/// A soil-only box: bed (lx, ly, lz) at spacing dp (each side rounded to a whole number of
+/// spacings, as validation requires), no bodies.
 inline Scene soil_box(double lx, double ly, double lz, double dp, double gravity = 9.81) {
+  auto whole = [dp](double l) { return std::round(l / dp) * dp; };
+  lx = whole(lx);
+  ly = whole(ly);
+  lz = whole(lz);
   Scene s;
   s.name = "test-soil-box";
   s.source_path = "<test>";

@@ -33,6 +33,15 @@ constexpr double kDoubleFewUlps = 16.0 * kDoubleEps;
 /// factor sph::yield_tolerance uses for "on the yield surface".
 constexpr double kDoubleManyUlps = 64.0 * kDoubleEps;
 
+/// Round-off of a lattice sum over all neighbours in the kernel support (up to ~ 700 terms of
+/// O(1) size relative to the result, of mixed sign): worst case ~ N eps/2, typically sqrt(N) eps;
+/// 1024 eps = 2.3e-13 covers the worst case of the sums used here.
+constexpr double kDoubleLatticeSum = 1024.0 * kDoubleEps;
+
+/// The float analogue of kDoubleManyUlps (a Jacobi eigen-decomposition in float, input rounding
+/// included): 64 eps_f = 7.6e-6 of the scale.
+constexpr double kFloatManyUlps = 64.0 * kFloatEps;
+
 /// Float instantiation against double for a kernel evaluation: the float path rounds its input
 /// (r/h), alpha_D and about six multiply-adds, each to eps_f/2 = 6e-8 relative, so the error is
 /// below ~8 eps_f = 9.5e-7 of the kernel's scale; the brief asks for 1e-6.
@@ -98,6 +107,10 @@ constexpr double kSecondOrderMin = 1.8;
 /// Observed order of a first-order scheme: 1 asymptotically; 0.9 allows for pre-asymptotic terms.
 constexpr double kFirstOrderMin = 0.9;
 
+/// Energy of torque-free rotation under an energy-conserving kick (implicit midpoint): each of
+/// up to 2000 steps rounds it by a few eps; a random walk gives ~ sqrt(2000) x 4 eps ~ 4e-14.
+constexpr double kRigidBodyEnergyRoundOff = 1e-12;
+
 /// Torque-free rotation: relative drift of |L| and kinetic energy over the run (the brief).
 constexpr double kRigidBodyConservation = 1e-6;
 
@@ -108,4 +121,51 @@ constexpr double kRigidBodyConservation = 1e-6;
 /// brief): 2 %.
 constexpr double kPlateauPlasticStrain = 0.02;
 
+
+// ---------------------------------------------------------------------------------------------
+// SPH engines
+// ---------------------------------------------------------------------------------------------
+
+/// Momentum of soil + bodies + walls in a double-precision impact of ~1e4 particles over 150
+/// steps. Every pair force is exactly antisymmetric; only the order of the per-particle sums
+/// differs. Each step the residual is ~ sqrt(N x 170 pair terms) x eps ~ 1300 x 2.2e-16 =
+/// 3e-13 of the force scale, a random walk over 150 steps (x 12) gives ~4e-12: 1e-10 leaves a
+/// factor 25 and still catches any non-antisymmetric term (those show at 1e-6 and above).
+constexpr double kMomentumRoundOff = 1e-10;
+
+/// The same in float32 on the GPU: per particle, 170 pair terms of magnitude ~ sigma dp^2
+/// (~25 mN) sum to a net force of ~ m g (~1.5 mN), so rounding of the sum is ~ 4 N x 1.2e-7 x
+/// sqrt(170) ~ 6e-6 N; over 5000 soil particles (random: x 70) and 150 steps (x 12) against a
+/// body impulse ~ 100 N x 150 dt this is ~3e-7 relative, plus the float velocity kicks
+/// (~1e-7): 1e-5 leaves a factor 30.
+constexpr double kMomentumRoundOffFloat = 1e-5;
+
+/// Steps after which GPU (float32) and CPU (float64) fields are compared.
+constexpr int kGpuComparisonSteps = 20;
+
+/// Relative L2 bound between float32 and float64 fields after `steps` steps: each step's rates
+/// carry a summation error ~ eps_f sqrt(170 neighbours) ~ 1.6e-6 that adds up at most linearly
+/// over the first steps (no instability amplifies it in 20 steps); a factor 10 covers the
+/// rounding of the inputs (positions, stresses) to float.
+constexpr double gpu_field_tolerance(int steps) { return 10.0 * kFloatEps * 13.04 * steps; }
+
+/// Duration of the GPU-against-CPU impact (s): the rapid-penetration stage of the comparison
+/// scene, which contains the peak axial force.
+constexpr double kGpuImpactDuration = 0.01;
+
+/// Issue 3: peak axial force and maximum penetration over a whole impact within 0.5 %.
+constexpr double kGpuHeadline = 5e-3;
+
 }  // namespace sph::verification::tol
+
+// Names under which the engine and GPU tests (namespace sph::test) refer to the tolerances above.
+namespace sph::test {
+using sph::verification::tol::kGeostatic;
+using sph::verification::tol::kPWaveSpeed;
+using sph::verification::tol::kMomentumRoundOff;
+using sph::verification::tol::kMomentumRoundOffFloat;
+using sph::verification::tol::kGpuComparisonSteps;
+using sph::verification::tol::gpu_field_tolerance;
+using sph::verification::tol::kGpuImpactDuration;
+using sph::verification::tol::kGpuHeadline;
+}  // namespace sph::test

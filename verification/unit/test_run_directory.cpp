@@ -96,8 +96,10 @@ TEST_F(RunDirectoryTest, SuccessRemovesRunningAndKeepsSummary) {
   write_file(path / "timeseries.csv", "t\n0\n");
   sph::io::write_summary_json(dir.path_of("summary.json"),
                               {{"peak_force_N", 123.5}, {"build", sph::io::build_info()}});
+  EXPECT_FALSE(dir.finished());
   dir.finish_success();
   EXPECT_TRUE(dir.finished());
+  EXPECT_TRUE(dir.succeeded());
   EXPECT_FALSE(fs::exists(path / "RUNNING"));
   EXPECT_FALSE(fs::exists(path / "FAILED"));
   EXPECT_TRUE(fs::exists(path / "timeseries.csv"));
@@ -145,14 +147,43 @@ TEST_F(RunDirectoryTest, FailureWithoutResultFilesAndStraySummary) {
   EXPECT_FALSE(fs::exists(path / "timeseries.csv.incomplete"));
 }
 
-TEST_F(RunDirectoryTest, FinishingTwiceOrAfterMoveThrows) {
+TEST_F(RunDirectoryTest, MovedFromCannotFinish) {
   RunDirectory dir = RunDirectory::create((base_ / "run").string());
   RunDirectory moved = std::move(dir);
   EXPECT_THROW(dir.finish_failure("x"), std::logic_error);  // NOLINT(bugprone-use-after-move)
+  EXPECT_THROW(dir.finish_success(), std::logic_error);     // NOLINT(bugprone-use-after-move)
+  EXPECT_FALSE(moved.finished());
+  EXPECT_TRUE(fs::exists(base_ / "run" / "RUNNING"));
   moved.finish_success();
-  EXPECT_THROW(moved.finish_success(), std::logic_error);
-  EXPECT_THROW(moved.finish_failure("late"), std::logic_error);
-  EXPECT_FALSE(fs::exists(base_ / "run" / "FAILED"));
+  EXPECT_TRUE(moved.succeeded());
+}
+
+// Catch blocks at several levels may each call finish_failure: only the first one counts.
+TEST_F(RunDirectoryTest, RepeatedFailureKeepsFirstReason) {
+  const fs::path path = base_ / "run";
+  RunDirectory dir = RunDirectory::create(path.string());
+  dir.finish_failure("first reason");
+  EXPECT_NO_THROW(dir.finish_failure("second reason"));
+  const std::string failed = read_all(path / "FAILED");
+  EXPECT_NE(failed.find("first reason"), std::string::npos);
+  EXPECT_EQ(failed.find("second reason"), std::string::npos);
+  EXPECT_TRUE(dir.failed());
+  EXPECT_THROW(dir.finish_success(), std::logic_error);  // a failed run never succeeds
+  EXPECT_FALSE(fs::exists(path / "RUNNING"));
+}
+
+// A failure reported after success (something failed after finish_success) still wins.
+TEST_F(RunDirectoryTest, FailureAfterSuccessMarksFailed) {
+  const fs::path path = base_ / "run";
+  RunDirectory dir = RunDirectory::create(path.string());
+  sph::io::write_summary_json(dir.path_of("summary.json"), {{"ok", true}});
+  dir.finish_success();
+  EXPECT_NO_THROW(dir.finish_success());  // repeated success: no-op
+  dir.finish_failure("failed while reporting");
+  EXPECT_TRUE(dir.failed());
+  EXPECT_TRUE(fs::exists(path / "FAILED"));
+  EXPECT_FALSE(fs::exists(path / "summary.json"));
+  EXPECT_TRUE(fs::exists(path / "summary.json.incomplete"));
 }
 
 TEST_F(RunDirectoryTest, UnfinishedRunKeepsRunningMarker) {

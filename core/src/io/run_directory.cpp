@@ -116,18 +116,27 @@ std::string RunDirectory::path_of(const std::string& name) const {
   return (fs::path(path_) / name).string();
 }
 
+void RunDirectory::require_owned(const char* operation) const {
+  if (state_ == State::moved_from)
+    throw std::logic_error(std::string("RunDirectory::") + operation + " on a moved-from object");
+}
+
 void RunDirectory::finish_success() {
-  if (finished_) throw std::logic_error("run directory '" + path_ + "' already finished");
-  finished_ = true;
+  require_owned("finish_success");
+  if (state_ == State::succeeded) return;
+  if (state_ == State::failed)
+    throw std::logic_error("run directory '" + path_ + "' was already marked FAILED");
   std::error_code ec;
   fs::remove(path_of(kRunningMarker), ec);
   if (ec)
     throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+  state_ = State::succeeded;
 }
 
 void RunDirectory::finish_failure(const std::string& reason) {
-  if (finished_) throw std::logic_error("run directory '" + path_ + "' already finished");
-  finished_ = true;
+  require_owned("finish_failure");
+  if (state_ == State::failed) return;  // nested handlers: the first reason stands
+  state_ = State::failed;  // set first: a retry after a partial failure would not help
 
   // Every step is tried even if an earlier one failed: a half-marked failed run is worse than
   // one whose marking reports an error.

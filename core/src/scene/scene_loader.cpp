@@ -196,8 +196,9 @@ class Reader {
     return false;
   }
 
-  /// Integers may be written in any number form with an integral value (10, 1e3).
-  /// Values that an int cannot hold are reported against `bound` here.
+  /// Integers may be written in any number form with an integral value (10, 1e3). Their
+  /// range is checked by validation, except for values an int cannot hold, which are
+  /// reported against `bound` here.
   bool integer(const YAML::Node& v, const std::string& key, int& out, const Bound& bound, const std::string& extra = "") {
     double x = 0;
     if (!number(v, key, x)) return false;
@@ -205,31 +206,25 @@ class Reader {
       fail(key, "expected an integer, got " + v.Scalar());
       return false;
     }
-    if (x < INT_MIN || x > INT_MAX || !in_bound(x, bound)) {
-      if (!in_bound(x, bound)) {
-        fail(key, range_message(leaf_name(key), x, bound, extra));
-      } else {
-        fail(key, "value " + format_number(x) + " does not fit a 32-bit integer");
-      }
+    if (x < INT_MIN || x > INT_MAX) {
+      fail(key, range_message(leaf_name(key), x, bound, extra));
       return false;
     }
     out = static_cast<int>(x);
     return true;
   }
 
-  /// "auto" (stored as 0) or an explicit count >= 1.
+  /// "auto" (stored as 0) or an explicit count; an explicit 0 is out of range.
   void layers(const YAML::Node& v, const std::string& key, int& out) {
     if (v.IsScalar() && v.Scalar() == "auto") {
       out = 0;
       return;
     }
-    if (v.IsScalar() && !is_quoted(v)) {
-      double x = 0;
-      if (parse_number(v.Scalar(), x) != NumberText::not_a_number) {
-        if (integer(v, key, out, kLayers, ", or auto") && out == 0)
-          fail(key, range_message(leaf_name(key), 0, kLayers, ", or auto"));
-        return;
-      }
+    double x = 0;
+    if (v.IsScalar() && !is_quoted(v) && parse_number(v.Scalar(), x) != NumberText::not_a_number) {
+      if (integer(v, key, out, kLayers, ", or auto") && out == 0)
+        fail(key, range_message(leaf_name(key), 0, kLayers, ", or auto"));
+      return;
     }
     fail(key, "expected auto or an integer, got " + describe(v));
   }

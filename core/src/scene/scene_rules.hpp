@@ -63,6 +63,8 @@ inline constexpr Bound kProgressEvery = closed(1, 3600);
 bool in_bound(double v, const Bound& b);
 /// Shortest decimal that reads back to v, with a plain exponent: 1e6, 2.5e-7, 0.002.
 std::string format_number(double v);
+/// Six significant digits, for values computed from the scene (2h, distances, limits).
+std::string format_approx(double v);
 /// "0 < mass_kg <= 1e6".
 std::string bound_text(const std::string& name, const Bound& b);
 /// "value -1 is out of range; allowed: 0 < mass_kg <= 1e6" (`extra` appended to the range).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "scene_rules.hpp"
@@ -50,6 +51,12 @@ std::string format_number(double v) {
   }
   exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
   return mantissa + "e" + sign + exponent;
+}
+
+std::string format_approx(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 std::string bound_text(const std::string& name, const Bound& b) {
@@ -138,10 +145,8 @@ class Checker {
   template <std::size_t N>
   void range(const std::string& key, const std::array<double, N>& v, const Bound& b) {
     if (!ok(key)) return;
-    for (std::size_t i = 0; i < N; ++i) {
-      const std::string k = key + "[" + std::to_string(i) + "]";
-      range(k, v[i], b);
-    }
+    for (std::size_t i = 0; i < N; ++i) range(key + "[" + std::to_string(i) + "]", v[i], b);
+    // Marked only now: a failed list would hide its later items from ok().
     for (std::size_t i = 0; i < N; ++i)
       if (!ok(key + "[" + std::to_string(i) + "]")) bad_.insert(key);
   }
@@ -164,19 +169,27 @@ class Checker {
   std::vector<SceneIssue> issues_;
 };
 
+/// The layer count that "auto" resolves to (Scene::resolved_wall_layers with wall_layers = 0).
+int support_layers(const Scene& s) {
+  Scene probe;
+  probe.numerics = s.numerics;
+  probe.domain.wall_layers = 0;
+  return probe.resolved_wall_layers();
+}
+
 /// Explicit layer counts must fill the kernel support, n * dp >= 2h (SPEC.md section 1,
-/// "Walls"); the least such n is what auto resolves to.
-void check_layers(Checker& c, const std::string& key, int layers, int auto_layers, const Scene& s) {
-  if (!c.ok(key) || layers == 0) return;
-  const std::string name = leaf_name(key);
+/// "Walls"); the least such n is what auto (0) resolves to.
+void check_layers(Checker& c, const std::string& key, int layers, const Scene& s) {
+  if (layers == 0) return;
   c.range(key, layers, kLayers, ", or auto");
   if (!c.ok(key) || !c.ok("numerics.particle_spacing_m") || !c.ok("numerics.smoothing_length_ratio")) return;
-  if (layers < auto_layers) {
-    const double dp = s.numerics.particle_spacing_m;
+  const int needed = support_layers(s);
+  if (layers < needed) {
+    const std::string name = leaf_name(key);
     c.fail(key, "value " + std::to_string(layers) + " does not fill the kernel support (" + name +
-                    " * particle_spacing_m = " + format_number(layers * dp) + " < 2h = " +
-                    format_number(2.0 * s.smoothing_length_m()) + "); allowed: " + std::to_string(auto_layers) +
-                    " <= " + name + " <= " + format_number(kLayers.hi) + ", or auto");
+                    " * particle_spacing_m = " + format_approx(layers * s.numerics.particle_spacing_m) +
+                    " < 2h = " + format_approx(2.0 * s.smoothing_length_m()) + "); allowed: " +
+                    std::to_string(needed) + " <= " + name + " <= " + format_number(kLayers.hi) + ", or auto");
   }
 }
 
@@ -247,7 +260,7 @@ void check_body_fields(Checker& c, const Scene& s, std::size_t i) {
       c.ok(k("shape")) && b.height_m < 0.5 * b.diameter_m)
     c.fail(k("height_m"), "value " + format_number(b.height_m) +
                               " is shorter than the hemispherical nose; allowed: diameter_m/2 = " +
-                              format_number(0.5 * b.diameter_m) + " <= height_m <= " + format_number(kBodyLength.hi));
+                              format_approx(0.5 * b.diameter_m) + " <= height_m <= " + format_number(kBodyLength.hi));
   // Vertical motion integrates only v_z (rigid_body.hpp kick()); other components would be dropped.
   if (b.motion == BodyMotion::vertical && c.ok(k("motion"))) {
     if (c.ok(k("velocity_m_s")) && (b.velocity_m_s[0] != 0.0 || b.velocity_m_s[1] != 0.0))
@@ -271,16 +284,23 @@ void check_cross_fields(Checker& c, const Scene& s) {
     const std::string key = "domain.bed_size_m[" + std::to_string(i) + "]";
     if (c.ok(key) && bed[i] < kBedMinSpacings * dp) {
       c.fail(key, "value " + format_number(bed[i]) + " is smaller than " + format_number(kBedMinSpacings) +
-                      " particle spacings; allowed: " + format_number(kBedMinSpacings * dp) +
+                      " particle spacings; allowed: " + format_approx(kBedMinSpacings * dp) +
                       " (4 * particle_spacing_m) <= bed_size_m <= " + format_number(kBedSize.hi));
     }
+    // The lattice fills the bed exactly, so that the bed surface is where the scene says
+    // (penetration depths are measured from it): each side is a whole number of spacings.
+    if (c.ok(key)) {
+      const double cells = bed[i] / dp;
+      const double whole = std::floor(cells + 0.5);
+      if (std::fabs(cells - whole) > 1e-6 * std::max(1.0, whole)) {
+        const double below = std::max(1.0, std::floor(cells)) * dp, above = std::ceil(cells) * dp;
+        c.fail(key, "value " + format_number(bed[i]) + " is " + format_number(cells) +
+                        " particle spacings; allowed: a whole number of particle_spacing_m, e.g. " +
+                        format_approx(below) + " or " + format_approx(above));
+      }
+    }
   }
-  const int auto_layers = (dp_ok && c.ok("numerics.smoothing_length_ratio")) ? s.resolved_wall_layers() : 0;
-  if (auto_layers > 0) {
-    check_layers(c, "domain.wall_layers", s.domain.wall_layers, auto_layers, s);
-  } else if (s.domain.wall_layers != 0) {
-    c.range("domain.wall_layers", s.domain.wall_layers, kLayers, ", or auto");
-  }
+  check_layers(c, "domain.wall_layers", s.domain.wall_layers, s);
 
   if (s.bodies.size() > kMaxBodies)
     c.fail("bodies", std::to_string(s.bodies.size()) + " bodies; allowed: at most " + std::to_string(kMaxBodies));
@@ -288,11 +308,7 @@ void check_cross_fields(Checker& c, const Scene& s) {
   for (std::size_t i = 0; i < s.bodies.size(); ++i) {
     const BodyParams& b = s.bodies[i];
     auto k = [i](const char* leaf) { return body_key(i, leaf); };
-    if (auto_layers > 0) {
-      check_layers(c, k("particle_layers"), b.particle_layers, auto_layers, s);
-    } else if (b.particle_layers != 0) {
-      c.range(k("particle_layers"), b.particle_layers, kLayers, ", or auto");
-    }
+    check_layers(c, k("particle_layers"), b.particle_layers, s);
     // Resolution: a body must be several particles across (diameter >= 8 dp, height >= 4 dp).
     if (dp_ok && c.ok(k("diameter_m")) && c.ok(k("height_m")) &&
         (b.diameter_m < kDiameterMinSpacings * dp || b.height_m < kHeightMinSpacings * dp)) {
@@ -301,7 +317,7 @@ void check_cross_fields(Checker& c, const Scene& s) {
              "value " + format_number(dp) + " is too coarse for bodies[" + std::to_string(i) + "] '" + b.name +
                  "' (diameter_m " + format_number(b.diameter_m) + ", height_m " + format_number(b.height_m) +
                  "; a body needs diameter_m >= 8 and height_m >= 4 particle spacings); allowed: "
-                 "0 < particle_spacing_m <= min(diameter_m/8, height_m/4) = " + format_number(dp_max));
+                 "0 < particle_spacing_m <= min(diameter_m/8, height_m/4) = " + format_approx(dp_max));
     }
     // The footprint circle lies on the bed: d/2 <= x <= bed_x - d/2, same for y.
     if (c.ok(k("position_xy_m")) && c.ok(k("diameter_m")) && c.ok("domain.bed_size_m[0]") &&
@@ -311,7 +327,7 @@ void check_cross_fields(Checker& c, const Scene& s) {
       if (x - r < 0 || x + r > bed[0] || y - r < 0 || y + r > bed[1]) {
         auto interval = [r](double side, const char* axis) {
           return r > side - r ? std::string("none for ") + axis + " (diameter_m wider than the bed)"
-                              : format_number(r) + " <= " + axis + " <= " + format_number(side - r);
+                              : format_approx(r) + " <= " + axis + " <= " + format_approx(side - r);
         };
         c.fail(k("position_xy_m"),
                "body '" + b.name + "' at [" + format_number(x) + ", " + format_number(y) + "] with diameter_m " +
@@ -333,9 +349,9 @@ void check_cross_fields(Checker& c, const Scene& s) {
       const double min_dist = 0.5 * (b.diameter_m + o.diameter_m);
       if (same_height && dist < min_dist)
         c.fail(k("position_xy_m"), "body '" + b.name + "' overlaps bodies[" + std::to_string(j) + "] '" + o.name +
-                                       "' (axis distance " + format_number(dist) +
-                                       "); allowed: axis distance >= (diameter_m + diameter_m)/2 = " +
-                                       format_number(min_dist) + " for bodies at the same height");
+                                       "' (axis distance " + format_approx(dist) +
+                                       "); allowed: axis distance >= (sum of the diameters)/2 = " +
+                                       format_approx(min_dist) + " for bodies at the same height");
     }
   }
 }

@@ -132,7 +132,7 @@ std::string resolved_scene_yaml(const Scene& s) {
     w.num("k0", is.k0_value);
   } else {
     w.text("k0", to_string(is.k0_rule));
-    w.out << YAML::Comment("K0 = " + scene_rules::format_number(resolved_k0(s)));
+    w.out << YAML::Comment("K0 = " + scene_rules::format_approx(resolved_k0(s)));
   }
   w.pair("settling", "duration_s", is.settling_duration_s, "damping_per_s", is.settling_damping_per_s);
   w.out << YAML::EndMap;

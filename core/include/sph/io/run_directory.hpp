@@ -35,14 +35,14 @@ class RunDirectory {
   /// run's; otherwise throws std::runtime_error naming the path and asking for another -o.
   static RunDirectory create(const std::string& path);
 
-  // A moved-from RunDirectory counts as finished, so that it can never mark (or rename
-  // files in) a directory it no longer owns.
+  // A moved-from RunDirectory is inert: finishing it throws std::logic_error, so it can never
+  // mark (or rename files in) a directory it no longer owns.
   RunDirectory(RunDirectory&& other) noexcept
-      : path_(std::move(other.path_)), finished_(std::exchange(other.finished_, true)) {}
+      : path_(std::move(other.path_)), state_(std::exchange(other.state_, State::moved_from)) {}
   RunDirectory& operator=(RunDirectory&& other) noexcept {
     if (this != &other) {
       path_ = std::move(other.path_);
-      finished_ = std::exchange(other.finished_, true);
+      state_ = std::exchange(other.state_, State::moved_from);
     }
     return *this;
   }
@@ -54,21 +54,31 @@ class RunDirectory {
   /// `<path>/<name>` (name may contain subdirectories, e.g. "snapshots/snapshot_000000.h5").
   std::string path_of(const std::string& name) const;
 
-  /// Marks the run as finished successfully: removes `RUNNING`. Throws std::logic_error if the
-  /// run was already finished, std::runtime_error if the marker cannot be removed.
+  /// Marks the run as finished successfully: removes `RUNNING`. Call it after summary.json is
+  /// written. A second call is a no-op; after finish_failure() it throws std::logic_error (a
+  /// failed run never becomes a successful one). Throws std::runtime_error if the marker
+  /// cannot be removed (the run then still counts as unfinished, so finish_failure() works).
   void finish_success();
 
-  /// Marks the run as failed: writes `FAILED` (reason and time), removes `RUNNING`, renames
-  /// the files in kIncompleteOnFailure that exist. Does every step it can before throwing
-  /// std::runtime_error for any that failed; throws std::logic_error if already finished.
+  /// Marks the run as failed: writes `FAILED` (reason and time), renames the files in
+  /// kIncompleteOnFailure that exist, removes `RUNNING`. Meant for catch blocks, so:
+  ///  - a second call is a no-op (the first reason stands), which lets nested handlers each
+  ///    call it without care;
+  ///  - after finish_success() it still marks the run failed (summary.json becomes
+  ///    summary.json.incomplete): the caller's word that the run failed wins;
+  ///  - it does every step it can, then throws std::runtime_error if any step failed.
   void finish_failure(const std::string& reason);
 
-  bool finished() const { return finished_; }
+  bool finished() const { return state_ == State::succeeded || state_ == State::failed; }
+  bool succeeded() const { return state_ == State::succeeded; }
+  bool failed() const { return state_ == State::failed; }
 
  private:
+  enum class State { running, succeeded, failed, moved_from };
   explicit RunDirectory(std::string path) : path_(std::move(path)) {}
+  void require_owned(const char* operation) const;
   std::string path_;
-  bool finished_ = false;
+  State state_ = State::running;
 };
 
 }  // namespace sph::io

@@ -74,12 +74,15 @@ SPH_HD Rate<T> stress_rate(const Sym3<T>& stress, const Sym3<T>& strain_rate, co
   r.s = deviator(stress);
   r.sqrt_j2 = math::sqrt(j2_of_deviator(r.s));
   if (yield_function(stress, m) >= -yield_tolerance(stress, m)) {
-    const T g_over_sqrt_j2 = r.sqrt_j2 > T(0) ? m.shear_modulus / r.sqrt_j2 : T(0);
+    // At the apex the deviator is rounding noise: treat sqrt(J2) below round-off as zero, so
+    // that G/sqrt(J2) does not amplify noise into a spurious flow direction.
+    const T g_over_sqrt_j2 = r.sqrt_j2 > yield_tolerance(stress, m) ? m.shear_modulus / r.sqrt_j2 : T(0);
     const T lambda_dot =
-        (T(3) * m.alpha_phi * m.bulk_modulus * vol_rate + g_over_sqrt_j2 * ddot(r.s, strain_rate)) /
+        (T(3) * m.alpha_phi * m.bulk_modulus * vol_rate + g_over_sqrt_j2 * ddot(r.s, dev_rate)) /
         (T(9) * m.alpha_phi * m.alpha_psi * m.bulk_modulus + m.shear_modulus);
     if (lambda_dot > T(0)) {
       r.lambda_dot = lambda_dot;
+      if (g_over_sqrt_j2 == T(0)) r.sqrt_j2 = T(0);
       r.stress_rate = r.stress_rate - lambda_dot * (Sym3<T>::identity(T(3) * m.alpha_psi * m.bulk_modulus) +
                                                     g_over_sqrt_j2 * r.s);
     }
@@ -133,11 +136,14 @@ SPH_HD StressUpdate<T> drucker_prager_update(const Sym3<T>& stress, const Mat3<T
   const T two_g = T(2) * m.shear_modulus;
   Sym3<T> dep = (T(1) / two_g) * (deviator(trial) - deviator(out.stress));
   T work = 0;
-  if (rate_half.lambda_dot > T(0) && rate_half.sqrt_j2 > T(0)) {
+  if (rate_half.lambda_dot > T(0)) {
     const T dl = rate_half.lambda_dot * dt;
-    const Sym3<T> flow_dev = (T(0.5) / rate_half.sqrt_j2) * rate_half.s;
-    dep = dep + dl * flow_dev;
-    work += dl * (m.alpha_psi * stress_half.trace() + ddot(stress_half, flow_dev));
+    work += dl * m.alpha_psi * stress_half.trace();  // volumetric part, sigma : (a_psi I)
+    if (rate_half.sqrt_j2 > T(0)) {                   // zero at the apex (see stress_rate)
+      const Sym3<T> flow_dev = (T(0.5) / rate_half.sqrt_j2) * rate_half.s;
+      dep = dep + dl * flow_dev;
+      work += dl * ddot(stress_half, flow_dev);
+    }
   }
   out.plastic_strain_increment = math::sqrt(T(2) / T(3) * ddot(dep, dep));
   const Sym3<T> d = trial - out.stress;

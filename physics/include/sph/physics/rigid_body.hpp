@@ -71,13 +71,24 @@ SPH_HD void kick(RigidBodyState<T>& b, Vec3<T> force, Vec3<T> torque, Vec3<T> gr
     b.angular_velocity = {};
     return;
   }
-  // Euler's equations in the body frame, explicit in Omega.
+  // Euler's equations in the body frame, I dw/dt = tau - w x I w, by the implicit midpoint
+  // rule (second order, conserves |L| and the energy of torque-free motion), solved by
+  // fixed-point iteration: w' = w + h I^-1 (tau - w_m x I w_m), w_m = (w + w')/2.
   const Vec3<T> w_b = rotate_inverse(b.orientation, b.angular_velocity);
   const Vec3<T> tau_b = rotate_inverse(b.orientation, torque);
-  const Vec3<T> l_b{b.inertia_body.x * w_b.x, b.inertia_body.y * w_b.y, b.inertia_body.z * w_b.z};
-  const Vec3<T> rhs = tau_b - cross(w_b, l_b);
-  const Vec3<T> dw_b{rhs.x / b.inertia_body.x, rhs.y / b.inertia_body.y, rhs.z / b.inertia_body.z};
-  b.angular_velocity = rotate(b.orientation, w_b + half_dt * dw_b);
+  const Vec3<T> inertia = b.inertia_body;
+  Vec3<T> w_new = w_b;
+  for (int iteration = 0; iteration < 16; ++iteration) {
+    const Vec3<T> w_m = T(0.5) * (w_b + w_new);
+    const Vec3<T> l_m{inertia.x * w_m.x, inertia.y * w_m.y, inertia.z * w_m.z};
+    const Vec3<T> rhs = tau_b - cross(w_m, l_m);
+    const Vec3<T> next = w_b + half_dt * Vec3<T>{rhs.x / inertia.x, rhs.y / inertia.y, rhs.z / inertia.z};
+    const T change = norm2(next - w_new);
+    w_new = next;
+    const T eps = sizeof(T) == 4 ? T(1.1920929e-7) : T(2.220446049250313e-16);
+    if (change <= T(16) * eps * eps * norm2(w_new)) break;
+  }
+  b.angular_velocity = rotate(b.orientation, w_new);
 }
 
 /// Drift: R0 += dt V; q <- exp(dt Omega / 2) q (rotation about the world-frame Omega).

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "sph/physics/material.hpp"
+#include "sph/physics/pair_terms.hpp"
 #include "sph/physics/rigid_body.hpp"
 #include "sph/reference/neighbour_list.hpp"
 #include "sph/run/engine.hpp"
@@ -30,6 +31,21 @@ struct CpuEngineOptions {
   double skin_ratio = 0.3;            ///< Verlet skin in dp
   bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
   bool sort_particles = true;         ///< reorder particles by cell at each list rebuild
+};
+
+/// What pass A reads of a neighbour, packed in one cache line.
+struct KinematicRecord {
+  Vec3<double> position, velocity;
+  double mass, density;
+};
+
+/// What pass B reads of a neighbour, packed contiguously.
+struct MomentumRecord {
+  MomentumPoint<double> point;
+  double mass;
+  std::int32_t body_id;
+  std::uint8_t kind;
+  bool tensile;  ///< R != 0 (some principal stress in tension)
 };
 
 /// Per-body state held by the engine.
@@ -92,6 +108,8 @@ class CpuEngine final : public Engine {
   std::vector<double> sound_speed_, density_next_;
   std::vector<double> x_built_, y_built_, z_built_;   // positions at the last list build
   std::vector<double> viscous_power_, as_power_;      // per particle, from the last pass B
+  std::vector<KinematicRecord> kinematic_records_;  // pass A scratch
+  std::vector<MomentumRecord> momentum_records_;    // pass B scratch
   NeighbourList neighbours_;
   bool brute_force_ = false;
   bool settling_ = false;

@@ -1,0 +1,39 @@
+#pragma once
+// The CUDA engine (float32 by default, float64 for checks). This header is plain C++: the
+// app and tests use it without CUDA. Availability is decided at run time: any CUDA error
+// while probing (no driver, no device) counts as "no usable GPU".
+#include <memory>
+#include <string>
+
+#include "sph/particles/particle_set.hpp"
+#include "sph/run/engine.hpp"
+#include "sph/scene/scene.hpp"
+
+namespace sph::solver {
+
+enum class GpuPrecision { float32, float64 };
+
+struct GpuEngineOptions {
+  GpuPrecision precision = GpuPrecision::float32;
+  int device = 0;
+  double skin_ratio = 0.2;            ///< cell-list skin in dp: re-sort when a particle moved > skin/2
+  bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
+};
+
+/// True if this build has the CUDA engine.
+bool gpu_engine_built();
+/// True if a CUDA device can be used; otherwise `why` says what failed.
+bool gpu_usable(std::string* why = nullptr, int device = 0);
+/// "NVIDIA H100 80GB HBM3, compute capability 9.0, 79.1 GiB".
+std::string gpu_description(int device = 0);
+/// Free device memory in bytes (0 if unusable).
+double gpu_free_memory_bytes(int device = 0);
+/// Device bytes per particle of the engine at this precision (state, sort buffers, cells).
+double gpu_bytes_per_particle(GpuPrecision precision);
+
+/// Creates the engine; throws std::runtime_error naming what failed (out of memory: the
+/// particle count and bytes per particle).
+std::unique_ptr<Engine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
+                                        const GpuEngineOptions& options = {});
+
+}  // namespace sph::solver

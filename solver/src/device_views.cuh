@@ -1,0 +1,76 @@
+#pragma once
+// Plain views of the device particle arrays (structure of arrays), passed by value to
+// kernels, and the small per-step records shared between host and device.
+#include <cstdint>
+
+#include "sph/physics/rigid_body.hpp"
+#include "sph/physics/tensor.hpp"
+
+namespace sph::solver {
+
+/// Packed kind (low 8 bits) and body index (high 24 bits; 0xFFFFFF for none).
+__host__ __device__ inline std::uint32_t pack_tag(std::uint8_t kind, std::int32_t body) {
+  return static_cast<std::uint32_t>(kind) | (static_cast<std::uint32_t>(body < 0 ? 0xFFFFFF : body) << 8);
+}
+__host__ __device__ inline std::uint8_t tag_kind(std::uint32_t tag) { return static_cast<std::uint8_t>(tag & 0xFF); }
+__host__ __device__ inline std::int32_t tag_body(std::uint32_t tag) {
+  const std::uint32_t b = tag >> 8;
+  return b == 0xFFFFFF ? -1 : static_cast<std::int32_t>(b);
+}
+
+template <class Real>
+struct ParticleView {
+  Real *x, *y, *z;
+  Real *vx, *vy, *vz;
+  Real *ax, *ay, *az;
+  Real *density, *density_next;
+  Real *sxx, *syy, *szz, *sxy, *syz, *sxz;
+  Real *rxx, *ryy, *rzz, *rxy, *ryz, *rxz;
+  Real *plastic_strain;
+  Real *mass;
+  std::uint32_t* tag;
+  std::int32_t* id;
+  std::uint32_t n;
+};
+
+/// Cell grid of the last sort: particle i lies (at sort time) in cell cell_key[i]; the
+/// particles of cells [a, b] along one x-row are the contiguous range
+/// [cell_begin[a], cell_begin[b + 1]).
+struct CellView {
+  const std::uint32_t* cell_key;
+  const std::uint32_t* cell_begin;  ///< size cells + 1
+  int dims[3];
+};
+
+/// Body pose and velocity as the particle kernels need it (world frame, double on host,
+/// Real on device).
+template <class Real>
+struct BodyPose {
+  Vec3<Real> position;
+  Quaternion<Real> orientation;
+  Vec3<Real> velocity;
+  Vec3<Real> angular_velocity;
+};
+
+constexpr int kMaxBodies = 16;
+
+/// Reductions of one step, written by kernels with atomics, read by the host once a step.
+struct StepScalars {
+  unsigned int max_speed2_bits;   ///< soil |v^{n+1}|^2 as float bits (non-negative floats order as ints)
+  unsigned int max_accel2_bits;   ///< soil |a^{n+1}|^2
+  double plastic_work;            ///< sum (m/rho) w_p over the step
+  double viscous_power;           ///< sum m v . a_visc (work rate on particles)
+  double artificial_stress_power; ///< sum m v . a_as
+  double damping_removed;         ///< kinetic energy removed by settling damping
+  double wall_force[3];           ///< sum over walls of m a (action of the rest on the walls)
+  double body[kMaxBodies][6];     ///< force and torque on each body
+};
+
+/// Whole-system sums for diagnostics (double).
+struct EnergySums {
+  double kinetic_soil, gravitational_soil, elastic, momentum[3];
+  unsigned int max_speed2_bits;
+  int non_finite;
+};
+
+}  // namespace sph::solver

@@ -1,0 +1,597 @@
+// The CUDA engine. Step sequence (same scheme as the CPU engine, cpu_engine.hpp):
+//   host:   dt from the last step's maxima; re-sort if the displacement bound since the last
+//           sort could exceed skin/2 within this step; bodies: kick dt/2, drift dt/2
+//   kernel: soil v += dt/2 a, x += dt/2 v; body particles from their poses
+//   kernel: pass A (velocity gradient, DP update, R, new density)
+//   host:   bodies drift dt/2;  kernel: soil x += dt/2 v, body particles from poses
+//   kernel: pass B (a^{n+1}, body force/torque, maxima)     -> one device-to-host copy
+//   host:   bodies kick dt/2;   kernel: soil v += dt/2 a, body particle velocities
+// The neighbour search bins particles in cells of size 2h + skin, sorted by cell with CUB's
+// radix sort; between sorts no particle moves more than skin/2 (bounded from |v|max, |a|max).
+#include <cub/device/device_radix_sort.cuh>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "cuda_check.cuh"
+#include "device_buffer.cuh"
+#include "device_views.cuh"
+#include "gpu_kernels.cuh"
+#include "sph/bodies/body_geometry.hpp"
+#include "sph/solver/gpu_engine.hpp"
+
+namespace sph::solver {
+
+namespace {
+
+constexpr int kBlock = 128;
+
+inline unsigned blocks_for(std::size_t n, int block = kBlock) {
+  return static_cast<unsigned>((n + static_cast<std::size_t>(block) - 1) / static_cast<std::size_t>(block));
+}
+
+inline float bits_to_float(unsigned int b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+
+struct HostBody {
+  RigidBodyState<double> state;
+  BodyMotion scene_motion;
+  Vec3<double> initial_velocity, initial_angular_velocity, com_body_frame, force, torque;
+  BodyGeometry geometry;
+};
+
+template <class Real>
+class GpuEngineT final : public Engine {
+ public:
+  GpuEngineT(const Scene& scene, const ParticleSet& particles, const GpuEngineOptions& options);
+  ~GpuEngineT() override = default;
+
+  void step() override;
+  StepDiagnostics diagnostics() override;
+  std::vector<BodyDiagnostics> body_diagnostics() override;
+  void copy_particles(ParticleSet& out) override;
+  void release_bodies() override;
+  void set_settling(bool on) override { settling_ = on; }
+  double time() const override { return time_; }
+  std::int64_t step_count() const override { return step_; }
+  std::size_t particle_count() const override { return n_; }
+  std::string name() const override { return "gpu"; }
+  std::string precision() const override { return sizeof(Real) == 4 ? "float32" : "float64"; }
+  std::string device_description() const override { return gpu_description(options_.device); }
+
+ private:
+  ParticleView<Real> view() const;
+  CellView cell_view() const;
+  void sort_particles();
+  void upload_poses();
+  void pass_momentum(Real half_dt_next_kick);
+  template <class F>
+  void with_device_kernel(F&& f) const;
+
+  Scene scene_;
+  GpuEngineOptions options_;
+  std::size_t n_ = 0;
+  DruckerPragerMaterial<Real> material_;
+  double h_, dp_, cell_size_, c0_;
+  // Particle arrays (structure of arrays).
+  DeviceBuffer<Real> x_, y_, z_, vx_, vy_, vz_, ax_, ay_, az_, rho_, rho_next_;
+  DeviceBuffer<Real> sxx_, syy_, szz_, sxy_, syz_, sxz_, rxx_, ryy_, rzz_, rxy_, ryz_, rxz_;
+  DeviceBuffer<Real> eps_p_, mass_;
+  DeviceBuffer<std::uint32_t> tag_;
+  DeviceBuffer<std::int32_t> id_;
+  // Sorting and cells.
+  DeviceBuffer<std::uint32_t> keys_[2], order_[2], cell_begin_;
+  DeviceBuffer<unsigned char> sort_temp_;
+  DeviceBuffer<Real> scratch_real_;
+  DeviceBuffer<std::uint32_t> scratch_u32_;
+  DeviceBuffer<int> box_;
+  int dims_[3] = {1, 1, 1};
+  int sorted_key_buffer_ = 0;
+  double displacement_bound_ = 1e300;  // forces a sort before the first pass
+  // Bodies.
+  std::vector<HostBody> bodies_;
+  DeviceBuffer<BodyPose<Real>> poses_;
+  DeviceBuffer<Real> body_offsets_;
+  std::uint32_t first_body_id_ = 0;
+  // Step reductions.
+  DeviceBuffer<StepScalars> scalars_;
+  DeviceBuffer<EnergySums> energy_sums_;
+  StepScalars last_{};
+  double max_speed_ = 0, max_accel_ = 0;
+  bool settling_ = false;
+  double time_ = 0, dt_ = 0;
+  std::int64_t step_ = 0;
+  EnergyBudget accumulated_;
+  double viscous_power_ = 0, as_power_ = 0, soil_mass_ = 0;
+  Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
+};
+
+template <class Real>
+ParticleView<Real> GpuEngineT<Real>::view() const {
+  return {x_.get(),   y_.get(),   z_.get(),   vx_.get(),  vy_.get(),   vz_.get(),   ax_.get(),
+          ay_.get(),  az_.get(),  rho_.get(), rho_next_.get(), sxx_.get(), syy_.get(), szz_.get(),
+          sxy_.get(), syz_.get(), sxz_.get(), rxx_.get(), ryy_.get(),  rzz_.get(), rxy_.get(),
+          ryz_.get(), rxz_.get(), eps_p_.get(), mass_.get(), tag_.get(), id_.get(),
+          static_cast<std::uint32_t>(n_)};
+}
+
+template <class Real>
+CellView GpuEngineT<Real>::cell_view() const {
+  return {keys_[sorted_key_buffer_].get(), cell_begin_.get(), {dims_[0], dims_[1], dims_[2]}};
+}
+
+template <class Real>
+template <class F>
+void GpuEngineT<Real>::with_device_kernel(F&& f) const {
+  const Real h = static_cast<Real>(h_);
+  switch (scene_.numerics.kernel) {
+    case KernelKind::cubic_spline: f(CubicSplineKernel<Real>(h)); break;
+    case KernelKind::wendland_c2: f(WendlandC2Kernel<Real>(h)); break;
+    case KernelKind::hyperbolic:
+    default: f(HyperbolicKernel<Real>(h)); break;
+  }
+}
+
+template <class Real>
+GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const GpuEngineOptions& options)
+    : scene_(scene), options_(options), n_(ps.size()) {
+  SPH_CUDA_CHECK(cudaSetDevice(options_.device));
+  if (scene_.bodies.size() > static_cast<std::size_t>(kMaxBodies))
+    throw std::runtime_error("GPU engine: at most 16 bodies");
+  const DruckerPragerMaterial<double> m = derived_material(scene_);
+  material_ = cast_material<Real>(m);
+  h_ = scene_.smoothing_length_m();
+  dp_ = scene_.numerics.particle_spacing_m;
+  cell_size_ = 2.0 * h_ + options_.skin_ratio * dp_;
+  c0_ = p_wave_speed(m, scene_.material.density_kg_m3);
+  try {
+    auto upload = [this](DeviceBuffer<Real>& d, const std::vector<double>& h, const char* name) {
+      d.allocate(n_, name);
+      std::vector<Real> tmp(h.begin(), h.end());
+      d.upload(tmp);
+    };
+    upload(x_, ps.x, "x"); upload(y_, ps.y, "y"); upload(z_, ps.z, "z");
+    upload(vx_, ps.vx, "vx"); upload(vy_, ps.vy, "vy"); upload(vz_, ps.vz, "vz");
+    upload(rho_, ps.density, "density");
+    upload(sxx_, ps.sxx, "stress"); upload(syy_, ps.syy, "stress"); upload(szz_, ps.szz, "stress");
+    upload(sxy_, ps.sxy, "stress"); upload(syz_, ps.syz, "stress"); upload(sxz_, ps.sxz, "stress");
+    upload(eps_p_, ps.plastic_strain, "plastic strain"); upload(mass_, ps.mass, "mass");
+    for (DeviceBuffer<Real>* b : {&ax_, &ay_, &az_, &rho_next_, &rxx_, &ryy_, &rzz_, &rxy_, &ryz_, &rxz_}) {
+      b->allocate(n_, "particle field");
+      b->fill_zero();
+    }
+    std::vector<std::uint32_t> tags(n_);
+    std::vector<std::int32_t> ids(n_);
+    std::vector<Real> offsets;
+    first_body_id_ = static_cast<std::uint32_t>(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      tags[i] = pack_tag(ps.kind[i], ps.body_id[i]);
+      ids[i] = static_cast<std::int32_t>(ps.id[i]);
+      if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::soil)) soil_mass_ += ps.mass[i];
+      if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body))
+        first_body_id_ = std::min(first_body_id_, static_cast<std::uint32_t>(ps.id[i]));
+    }
+    // Body-frame offsets indexed by id - first_body_id (bodies are generated last, contiguously).
+    std::size_t body_particles = 0;
+    for (std::size_t i = 0; i < n_; ++i) body_particles += ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body);
+    offsets.assign(3 * std::max<std::size_t>(body_particles, 1), Real(0));
+    for (std::size_t i = 0; i < n_; ++i)
+      if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
+        const std::size_t slot = static_cast<std::size_t>(ps.id[i]) - first_body_id_;
+        if (slot >= body_particles) throw std::logic_error("GPU engine: body particles are not contiguous in id");
+        offsets[3 * slot] = static_cast<Real>(ps.body_rx[i]);
+        offsets[3 * slot + 1] = static_cast<Real>(ps.body_ry[i]);
+        offsets[3 * slot + 2] = static_cast<Real>(ps.body_rz[i]);
+      }
+    tag_.allocate(n_, "tags"); tag_.upload(tags);
+    id_.allocate(n_, "ids"); id_.upload(ids);
+    body_offsets_.allocate(offsets.size(), "body offsets"); body_offsets_.upload(offsets);
+    for (int k = 0; k < 2; ++k) {
+      keys_[k].allocate(n_, "sort keys");
+      order_[k].allocate(n_, "sort values");
+    }
+    scratch_real_.allocate(n_, "sort scratch");
+    scratch_u32_.allocate(n_, "sort scratch");
+    box_.allocate(6, "bounding box");
+    scalars_.allocate(1, "step scalars");
+    energy_sums_.allocate(1, "energy sums");
+    poses_.allocate(std::max<std::size_t>(scene_.bodies.size(), 1), "body poses");
+    std::size_t temp_bytes = 0;
+    cub::DoubleBuffer<std::uint32_t> k(keys_[0].get(), keys_[1].get()), v(order_[0].get(), order_[1].get());
+    SPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, temp_bytes, k, v, static_cast<int>(n_)));
+    sort_temp_.allocate(temp_bytes, "radix sort temporary storage");
+  } catch (const std::runtime_error& e) {
+    std::ostringstream s;
+    s << e.what() << ". The scene has " << n_ << " particles at about " << gpu_bytes_per_particle(
+             sizeof(Real) == 4 ? GpuPrecision::float32 : GpuPrecision::float64)
+      << " bytes each on the device: increase numerics.particle_spacing_m or reduce domain.bed_size_m";
+    throw std::runtime_error(s.str());
+  }
+  const double z_surface = std::floor(scene_.domain.bed_size_m[2] / dp_ + 0.5) * dp_;
+  for (const BodyParams& b : scene_.bodies) {
+    HostBody body{};
+    body.geometry = BodyGeometry::from(b);
+    const MassProperties mp = mass_properties(body.geometry, b.mass_kg);
+    body.state.mass = b.mass_kg;
+    body.state.inertia_body = mp.principal_inertia;
+    body.com_body_frame = mp.centre_of_mass;
+    body.state.position = Vec3<double>{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m} +
+                          mp.centre_of_mass;
+    body.initial_velocity = {b.velocity_m_s[0], b.velocity_m_s[1], b.velocity_m_s[2]};
+    body.initial_angular_velocity = {b.angular_velocity_rad_s[0], b.angular_velocity_rad_s[1], b.angular_velocity_rad_s[2]};
+    body.scene_motion = b.motion;
+    body.state.motion = b.motion;
+    bodies_.push_back(body);
+  }
+  release_bodies();  // sets velocities per motion and uploads poses
+  // Initial R from the initial stress and a^0 from a first momentum pass.
+  sort_particles();
+  displacement_bound_ = 0;
+  with_device_kernel([&](auto kernel) {
+    // dt = 0: the DP update leaves the stress as it is; it yields R and rho_next = rho.
+    velocity_gradient_kernel<Real, decltype(kernel), kBlock><<<blocks_for(n_), kBlock>>>(
+        view(), cell_view(), kernel, material_, Real(0), static_cast<Real>(scene_.numerics.artificial_stress_epsilon),
+        scalars_.get());
+  });
+  SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel (initial)");
+  rho_.swap(rho_next_);
+  pass_momentum(Real(0));
+}
+
+template <class Real>
+void GpuEngineT<Real>::release_bodies() {
+  for (HostBody& b : bodies_) {
+    b.state.motion = b.scene_motion;
+    b.state.velocity = b.initial_velocity;
+    b.state.angular_velocity = b.initial_angular_velocity;
+    if (b.scene_motion == BodyMotion::vertical) {
+      b.state.velocity.x = b.state.velocity.y = 0;
+      b.state.angular_velocity = {};
+    }
+    if (b.scene_motion == BodyMotion::fixed) {
+      b.state.velocity = {};
+      b.state.angular_velocity = {};
+    }
+  }
+  upload_poses();
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), poses_.get(),
+                                                              body_offsets_.get(), first_body_id_, scalars_.get());
+  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (release)");
+}
+
+template <class Real>
+void GpuEngineT<Real>::upload_poses() {
+  if (bodies_.empty()) return;
+  std::vector<BodyPose<Real>> poses;
+  for (const HostBody& b : bodies_) {
+    const auto& s = b.state;
+    BodyPose<Real> p;
+    p.position = {Real(s.position.x), Real(s.position.y), Real(s.position.z)};
+    p.orientation = {Real(s.orientation.w), Real(s.orientation.x), Real(s.orientation.y), Real(s.orientation.z)};
+    p.velocity = {Real(s.velocity.x), Real(s.velocity.y), Real(s.velocity.z)};
+    p.angular_velocity = {Real(s.angular_velocity.x), Real(s.angular_velocity.y), Real(s.angular_velocity.z)};
+    poses.push_back(p);
+  }
+  poses_.upload(poses);
+}
+
+template <class Real>
+void GpuEngineT<Real>::sort_particles() {
+  const int big = 0x7FFFFFFF;
+  const int init[6] = {big, big, big, -big, -big, -big};
+  SPH_CUDA_CHECK(cudaMemcpy(box_.get(), init, sizeof init, cudaMemcpyHostToDevice));
+  bounding_box_kernel<<<blocks_for(n_, 256), 256>>>(x_.get(), y_.get(), z_.get(), static_cast<std::uint32_t>(n_),
+                                                    box_.get());
+  SPH_CUDA_CHECK_LAUNCH("bounding_box_kernel");
+  int box[6];
+  SPH_CUDA_CHECK(cudaMemcpy(box, box_.get(), sizeof box, cudaMemcpyDeviceToHost));
+  double lo[3];
+  std::size_t cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<double>(ordered_to_float(box[a])) - 1e-3 * cell_size_;
+    const double hi = static_cast<double>(ordered_to_float(box[3 + a])) + 1e-3 * cell_size_;
+    dims_[a] = std::max(1, static_cast<int>(std::floor((hi - lo[a]) / cell_size_)) + 1);
+    cells *= static_cast<std::size_t>(dims_[a]);
+  }
+  if (cells > 0xFFFFFFF0u || !std::isfinite(lo[0] + lo[1] + lo[2]))
+    throw std::runtime_error("GPU engine: particles spread over too many cells (a runaway or non-finite particle)");
+  if (cell_begin_.size() < cells + 1) cell_begin_.allocate(std::max(cells + 1, cell_begin_.size() * 5 / 4), "cell table");
+  cell_key_kernel<<<blocks_for(n_, 256), 256>>>(x_.get(), y_.get(), z_.get(), static_cast<std::uint32_t>(n_),
+                                                Real(lo[0]), Real(lo[1]), Real(lo[2]), Real(1.0 / cell_size_), dims_[0],
+                                                dims_[1], dims_[2], keys_[0].get(), order_[0].get());
+  SPH_CUDA_CHECK_LAUNCH("cell_key_kernel");
+  int bits = 1;
+  while (bits < 32 && (std::size_t{1} << bits) < cells) ++bits;
+  cub::DoubleBuffer<std::uint32_t> k(keys_[0].get(), keys_[1].get()), v(order_[0].get(), order_[1].get());
+  std::size_t temp_bytes = sort_temp_.size();
+  SPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(sort_temp_.get(), temp_bytes, k, v, static_cast<int>(n_), 0, bits));
+  sorted_key_buffer_ = k.Current() == keys_[0].get() ? 0 : 1;
+  const std::uint32_t* order = v.Current();
+  const unsigned g = blocks_for(n_, 256);
+  auto gather = [&](DeviceBuffer<Real>& field) {
+    gather_kernel<<<g, 256>>>(field.get(), order, static_cast<std::uint32_t>(n_), scratch_real_.get());
+    field.swap(scratch_real_);
+  };
+  for (DeviceBuffer<Real>* f : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &ax_, &ay_, &az_, &rho_, &sxx_, &syy_, &szz_, &sxy_,
+                                &syz_, &sxz_, &eps_p_, &mass_})
+    gather(*f);
+  gather_kernel<<<g, 256>>>(tag_.get(), order, static_cast<std::uint32_t>(n_), scratch_u32_.get());
+  tag_.swap(scratch_u32_);
+  gather_kernel<<<g, 256>>>(reinterpret_cast<const std::uint32_t*>(id_.get()), order, static_cast<std::uint32_t>(n_),
+                            scratch_u32_.get());
+  SPH_CUDA_CHECK(cudaMemcpy(id_.get(), scratch_u32_.get(), n_ * sizeof(std::int32_t), cudaMemcpyDeviceToDevice));
+  SPH_CUDA_CHECK_LAUNCH("gather_kernel");
+  cell_begin_kernel<<<blocks_for(n_ + 1, 256), 256>>>(keys_[sorted_key_buffer_].get(), static_cast<std::uint32_t>(n_),
+                                                      static_cast<std::uint32_t>(cells), cell_begin_.get());
+  SPH_CUDA_CHECK_LAUNCH("cell_begin_kernel");
+  displacement_bound_ = 0;
+}
+
+template <class Real>
+void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
+  SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
+  with_device_kernel([&](auto kernel) {
+    MomentumParameters<Real> prm{};
+    prm.smoothing_length = static_cast<Real>(h_);
+    prm.viscosity_alpha = static_cast<Real>(scene_.numerics.viscosity_alpha);
+    prm.viscosity_beta = static_cast<Real>(scene_.numerics.viscosity_beta);
+    prm.artificial_stress_exponent = static_cast<Real>(scene_.numerics.artificial_stress_exponent);
+    prm.inv_w_dp = Real(1) / kernel.value(static_cast<Real>(dp_));
+    const Real constrained = material_.bulk_modulus + Real(4) * material_.shear_modulus / Real(3);
+    momentum_kernel<Real, decltype(kernel), kBlock><<<blocks_for(n_), kBlock>>>(
+        view(), cell_view(), kernel, prm, constrained, static_cast<Real>(scene_.numerics.gravity_m_s2),
+        half_dt_next_kick, options_.track_wall_reaction, poses_.get(), static_cast<int>(bodies_.size()),
+        scalars_.get());
+  });
+  SPH_CUDA_CHECK_LAUNCH("momentum_kernel");
+  SPH_CUDA_CHECK(cudaMemcpy(&last_, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    bodies_[b].force = {last_.body[b][0], last_.body[b][1], last_.body[b][2]};
+    bodies_[b].torque = {last_.body[b][3], last_.body[b][4], last_.body[b][5]};
+  }
+  wall_force_ = {-last_.wall_force[0], -last_.wall_force[1], -last_.wall_force[2]};
+  max_speed_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_speed2_bits)));
+  max_accel_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_accel2_bits)));
+  viscous_power_ = -last_.viscous_power;
+  as_power_ = -last_.artificial_stress_power;
+}
+
+template <class Real>
+void GpuEngineT<Real>::step() {
+  // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
+  const double g = scene_.numerics.gravity_m_s2;
+  double vmax = max_speed_, amax = max_accel_;
+  for (const HostBody& b : bodies_) {
+    vmax = std::max(vmax, norm(b.state.velocity) + norm(b.state.angular_velocity) * 2.0 * b.geometry.height);
+    amax = std::max(amax, norm((1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g}));
+  }
+  double dt = scene_.numerics.cfl_number * h_ / (c0_ + vmax);
+  if (amax > 0) dt = std::min(dt, scene_.numerics.force_time_step_factor * std::sqrt(h_ / amax));
+  dt_ = dt;
+  // Worst displacement of any particle this step: (|v|max + |a|max dt) dt.
+  const double step_displacement = (vmax + amax * dt) * dt;
+  if (displacement_bound_ + step_displacement > 0.5 * options_.skin_ratio * dp_) sort_particles();
+  displacement_bound_ += step_displacement;
+
+  const Vec3<double> gravity{0.0, 0.0, -g};
+  const double viscous_start = viscous_power_, as_start = as_power_;
+  const Real half = static_cast<Real>(0.5 * dt);
+  const Real damping = settling_ ? static_cast<Real>(std::exp(-scene_.initial_state.settling_damping_per_s * 0.5 * dt))
+                                 : Real(1);
+  wall_impulse_ += 0.5 * dt * wall_force_;
+  double moving_body_mass = 0;
+  for (HostBody& b : bodies_) {
+    sph::kick(b.state, b.force, b.torque, gravity, 0.5 * dt);
+    sph::drift(b.state, 0.5 * dt);
+    if (b.state.motion != BodyMotion::fixed) moving_body_mass += b.state.mass;
+  }
+  gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
+  upload_poses();
+  SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, half, damping, poses_.get(),
+                                                              body_offsets_.get(), first_body_id_, scalars_.get());
+  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel");
+  with_device_kernel([&](auto kernel) {
+    velocity_gradient_kernel<Real, decltype(kernel), kBlock><<<blocks_for(n_), kBlock>>>(
+        view(), cell_view(), kernel, material_, static_cast<Real>(dt),
+        static_cast<Real>(scene_.numerics.artificial_stress_epsilon), scalars_.get());
+  });
+  SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel");
+  rho_.swap(rho_next_);
+  StepScalars first{};
+  SPH_CUDA_CHECK(cudaMemcpy(&first, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
+  accumulated_.plastic_dissipated += first.plastic_work;
+  accumulated_.damping_removed += first.damping_removed;
+  for (HostBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
+  upload_poses();
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), half, Real(1), poses_.get(),
+                                                              body_offsets_.get(), first_body_id_, scalars_.get());
+  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (drift)");
+  pass_momentum(half);
+  for (HostBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, 0.5 * dt);
+  wall_impulse_ += 0.5 * dt * wall_force_;
+  gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
+  upload_poses();
+  SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, Real(0), damping, poses_.get(),
+                                                              body_offsets_.get(), first_body_id_, scalars_.get());
+  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (kick)");
+  StepScalars last_kick{};
+  SPH_CUDA_CHECK(cudaMemcpy(&last_kick, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
+  accumulated_.damping_removed += last_kick.damping_removed;
+  accumulated_.viscous_dissipated += 0.5 * dt * (viscous_start + viscous_power_);
+  accumulated_.artificial_stress_work += 0.5 * dt * (as_start + as_power_);
+  time_ += dt;
+  ++step_;
+  for (const HostBody& b : bodies_)
+    if (!std::isfinite(b.state.position.z) || norm(b.state.velocity) > 1e3 * c0_) {
+      std::ostringstream s;
+      s << "the simulation became unstable at step " << step_ << " (t = " << time_
+        << " s): body velocity is not finite or above 1000 c_s; reduce numerics.cfl_number";
+      throw std::runtime_error(s.str());
+    }
+}
+
+template <class Real>
+std::vector<BodyDiagnostics> GpuEngineT<Real>::body_diagnostics() {
+  const double g = scene_.numerics.gravity_m_s2;
+  std::vector<BodyDiagnostics> out;
+  for (const HostBody& b : bodies_) {
+    BodyDiagnostics bd;
+    bd.position = b.state.position;
+    bd.velocity = b.state.velocity;
+    bd.angular_velocity = b.state.angular_velocity;
+    bd.orientation = b.state.orientation;
+    bd.force = b.force;
+    bd.torque = b.torque;
+    Vec3<double> acc = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
+    if (b.state.motion == BodyMotion::fixed) acc = {};
+    if (b.state.motion == BodyMotion::vertical) acc.x = acc.y = 0;
+    bd.acceleration = acc;
+    bd.lowest_point_z = lowest_point_z(b.geometry, b.state.position, b.state.orientation, b.com_body_frame);
+    out.push_back(bd);
+  }
+  return out;
+}
+
+template <class Real>
+StepDiagnostics GpuEngineT<Real>::diagnostics() {
+  SPH_CUDA_CHECK(cudaMemset(energy_sums_.get(), 0, sizeof(EnergySums)));
+  energy_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), material_,
+                                                          static_cast<Real>(scene_.numerics.gravity_m_s2),
+                                                          energy_sums_.get());
+  SPH_CUDA_CHECK_LAUNCH("energy_kernel");
+  EnergySums s{};
+  SPH_CUDA_CHECK(cudaMemcpy(&s, energy_sums_.get(), sizeof s, cudaMemcpyDeviceToHost));
+  if (s.non_finite > 0) {
+    std::ostringstream m;
+    m << "the simulation became unstable at step " << step_ << " (t = " << time_ << " s): " << s.non_finite
+      << " soil particles have a non-finite velocity or stress; reduce numerics.cfl_number";
+    throw std::runtime_error(m.str());
+  }
+  StepDiagnostics d;
+  d.step = step_;
+  d.time_s = time_;
+  d.dt_s = dt_;
+  d.energy = accumulated_;
+  d.energy.kinetic_soil = s.kinetic_soil;
+  d.energy.gravitational = s.gravitational_soil;
+  d.energy.elastic = s.elastic;
+  d.momentum = {s.momentum[0], s.momentum[1], s.momentum[2]};
+  double vmax2 = static_cast<double>(bits_to_float(s.max_speed2_bits));
+  const double g = scene_.numerics.gravity_m_s2;
+  d.bodies = body_diagnostics();
+  for (const HostBody& b : bodies_) {
+    const Vec3<double> w_b = rotate_inverse(b.state.orientation, b.state.angular_velocity);
+    d.energy.kinetic_bodies += 0.5 * b.state.mass * norm2(b.state.velocity) +
+                               0.5 * (b.state.inertia_body.x * w_b.x * w_b.x + b.state.inertia_body.y * w_b.y * w_b.y +
+                                      b.state.inertia_body.z * w_b.z * w_b.z);
+    d.energy.gravitational += b.state.mass * g * b.state.position.z;
+    d.momentum += b.state.mass * b.state.velocity;
+    vmax2 = std::max(vmax2, norm2(b.state.velocity));
+  }
+  d.max_speed = std::sqrt(vmax2);
+  d.wall_impulse = wall_impulse_;
+  d.gravity_impulse = gravity_impulse_;
+  return d;
+}
+
+template <class Real>
+void GpuEngineT<Real>::copy_particles(ParticleSet& out) {
+  out.resize(n_);
+  std::vector<Real> tmp(n_);
+  auto down = [&](const DeviceBuffer<Real>& d, std::vector<double>& h) {
+    d.download(tmp.data(), n_);
+    for (std::size_t i = 0; i < n_; ++i) h[i] = static_cast<double>(tmp[i]);
+  };
+  down(x_, out.x); down(y_, out.y); down(z_, out.z);
+  down(vx_, out.vx); down(vy_, out.vy); down(vz_, out.vz);
+  down(mass_, out.mass); down(rho_, out.density);
+  down(sxx_, out.sxx); down(syy_, out.syy); down(szz_, out.szz);
+  down(sxy_, out.sxy); down(syz_, out.syz); down(sxz_, out.sxz);
+  down(eps_p_, out.plastic_strain);
+  std::vector<std::uint32_t> tags(n_);
+  std::vector<std::int32_t> ids(n_);
+  tag_.download(tags.data(), n_);
+  id_.download(ids.data(), n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    out.kind[i] = tag_kind(tags[i]);
+    out.body_id[i] = tag_body(tags[i]);
+    out.id[i] = ids[i];
+    out.body_rx[i] = out.body_ry[i] = out.body_rz[i] = 0;
+  }
+}
+
+}  // namespace
+
+bool gpu_engine_built() { return true; }
+
+bool gpu_usable(std::string* why, int device) {
+  int count = 0;
+  const cudaError_t e = cudaGetDeviceCount(&count);
+  if (e != cudaSuccess) {
+    (void)cudaGetLastError();
+    if (why) *why = std::string("no usable CUDA device: ") + cudaGetErrorString(e);
+    return false;
+  }
+  if (count <= device) {
+    if (why) *why = "no CUDA device " + std::to_string(device) + " (" + std::to_string(count) + " found)";
+    return false;
+  }
+  cudaDeviceProp p{};
+  if (cudaGetDeviceProperties(&p, device) != cudaSuccess || p.major < 7) {
+    (void)cudaGetLastError();
+    if (why) *why = "CUDA device " + std::to_string(device) + " is older than compute capability 7.5";
+    return false;
+  }
+  return true;
+}
+
+std::string gpu_description(int device) {
+  cudaDeviceProp p{};
+  if (cudaGetDeviceProperties(&p, device) != cudaSuccess) {
+    (void)cudaGetLastError();
+    return "unknown CUDA device";
+  }
+  std::ostringstream s;
+  s << p.name << ", compute capability " << p.major << "." << p.minor << ", " << p.multiProcessorCount << " SMs, "
+    << static_cast<double>(p.totalGlobalMem) / 1073741824.0 << " GiB";
+  return s.str();
+}
+
+double gpu_free_memory_bytes(int device) {
+  if (cudaSetDevice(device) != cudaSuccess) {
+    (void)cudaGetLastError();
+    return 0;
+  }
+  std::size_t free_b = 0, total_b = 0;
+  if (cudaMemGetInfo(&free_b, &total_b) != cudaSuccess) {
+    (void)cudaGetLastError();
+    return 0;
+  }
+  return static_cast<double>(free_b);
+}
+
+double gpu_bytes_per_particle(GpuPrecision precision) {
+  // 27 real fields (x, v, a: 9; density x2; stress 6; R 6; plastic strain; mass) + tag + id
+  // + 4 sort words (keys and values, double-buffered) + 2 scratch words, plus the cell table
+  // and CUB temporary storage (about 1 word).
+  const double real = precision == GpuPrecision::float32 ? 4.0 : 8.0;
+  return 27.0 * real + 2 * 4.0 + 4 * 4.0 + real + 4.0 + 4.0;
+}
+
+std::unique_ptr<Engine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
+                                        const GpuEngineOptions& options) {
+  if (options.precision == GpuPrecision::float64)
+    return std::make_unique<GpuEngineT<double>>(scene, particles, options);
+  return std::make_unique<GpuEngineT<float>>(scene, particles, options);
+}
+
+}  // namespace sph::solver

@@ -1,0 +1,137 @@
+// The GPU engine against the CPU reference (issue 3): fields after the first steps within
+// float tolerance, peak axial force and maximum penetration over an impact within 0.5 %,
+// and conservation of momentum on the GPU. Skipped without a usable GPU, failing instead
+// when SPH_REQUIRE_GPU=1.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <unordered_map>
+
+#include "compare.hpp"
+#include "sph/particles/generate.hpp"
+#include "sph/reference/cpu_engine.hpp"
+#include "sph/solver/gpu_engine.hpp"
+#include "test_scenes.hpp"
+#include "tolerances.hpp"
+
+namespace {
+
+void require_gpu_or_skip() {
+  std::string why;
+  if (sph::solver::gpu_usable(&why)) return;
+  const char* require = std::getenv("SPH_REQUIRE_GPU");
+  if (require && std::string(require) == "1") FAIL() << "SPH_REQUIRE_GPU=1 but " << why;
+  GTEST_SKIP() << "no usable GPU: " << why;
+}
+
+/// A footpad impact with more than 50 000 particles: dp = 4 mm, 0.2 x 0.2 x 0.08 m bed.
+sph::Scene comparison_scene() {
+  sph::Scene s = sph::test::soil_box(0.2, 0.2, 0.08, 0.004);
+  s.name = "gpu-vs-cpu";
+  sph::BodyParams pad;
+  pad.name = "pad";
+  pad.height_m = 0.05;
+  pad.initial_gap_m = 0.0005;
+  pad.position_xy_m = {0.1, 0.1};
+  pad.velocity_m_s = {0.0, 0.0, -4.0};
+  s.bodies.push_back(pad);
+  return s;
+}
+
+/// Field arrays indexed by generation id.
+struct Fields {
+  std::vector<double> displacement, velocity, stress;
+};
+
+Fields fields_by_id(const sph::ParticleSet& p, const sph::ParticleSet& initial) {
+  const std::size_t n = p.size();
+  Fields f;
+  f.displacement.assign(3 * n, 0);
+  f.velocity.assign(3 * n, 0);
+  f.stress.assign(6 * n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(p.id[k]);
+    f.displacement[3 * i] = p.x[k] - initial.x[i];
+    f.displacement[3 * i + 1] = p.y[k] - initial.y[i];
+    f.displacement[3 * i + 2] = p.z[k] - initial.z[i];
+    f.velocity[3 * i] = p.vx[k];
+    f.velocity[3 * i + 1] = p.vy[k];
+    f.velocity[3 * i + 2] = p.vz[k];
+    const double s[6] = {p.sxx[k], p.syy[k], p.szz[k], p.sxy[k], p.syz[k], p.sxz[k]};
+    for (int c = 0; c < 6; ++c) f.stress[6 * i + c] = s[c];
+  }
+  return f;
+}
+
+TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
+  require_gpu_or_skip();
+  const sph::Scene scene = comparison_scene();
+  const sph::ParticleSet initial = sph::generate_particles(scene);
+  ASSERT_GE(initial.size(), 50000u);
+  sph::reference::CpuEngine cpu(scene, initial);
+  auto gpu = sph::solver::make_gpu_engine(scene, initial);
+  cpu.release_bodies();
+  gpu->release_bodies();
+  const int steps = sph::test::kGpuComparisonSteps;
+  for (int s = 0; s < steps; ++s) {
+    cpu.step();
+    gpu->step();
+  }
+  sph::ParticleSet pc, pg;
+  cpu.copy_particles(pc);
+  gpu->copy_particles(pg);
+  const Fields a = fields_by_id(pg, initial), b = fields_by_id(pc, initial);
+  const double bound = sph::test::gpu_field_tolerance(steps);
+  EXPECT_TRUE(sph::test::relative_l2_within(a.displacement, b.displacement, bound)) << "displacement";
+  EXPECT_TRUE(sph::test::relative_l2_within(a.velocity, b.velocity, bound)) << "velocity";
+  EXPECT_TRUE(sph::test::relative_l2_within(a.stress, b.stress, bound)) << "stress";
+  EXPECT_NEAR(gpu->body_diagnostics()[0].position.z, cpu.body_diagnostics()[0].position.z, 1e-6);
+}
+
+TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
+  require_gpu_or_skip();
+  sph::Scene scene = comparison_scene();
+  const sph::ParticleSet initial = sph::generate_particles(scene);
+  sph::reference::CpuEngine cpu(scene, initial);
+  auto gpu = sph::solver::make_gpu_engine(scene, initial);
+  std::vector<sph::Engine*> engines = {&cpu, gpu.get()};
+  std::vector<double> peak_force(2, -1e300), max_depth(2, -1e300);
+  const double z_surface = scene.domain.bed_size_m[2];
+  for (std::size_t e = 0; e < 2; ++e) {
+    engines[e]->release_bodies();
+    while (engines[e]->time() < sph::test::kGpuImpactDuration) {
+      engines[e]->step();
+      const auto b = engines[e]->body_diagnostics()[0];
+      peak_force[e] = std::max(peak_force[e], b.force.z);
+      max_depth[e] = std::max(max_depth[e], z_surface - b.lowest_point_z);
+    }
+  }
+  ASSERT_GT(peak_force[1], 10.0);
+  EXPECT_TRUE(sph::test::relative_close(peak_force[1], peak_force[0], sph::test::kGpuHeadline)) << "peak axial force";
+  EXPECT_TRUE(sph::test::relative_close(max_depth[1], max_depth[0], sph::test::kGpuHeadline)) << "max penetration";
+}
+
+TEST(GpuVsCpu, MomentumIsConservedOnTheGpu) {
+  require_gpu_or_skip();
+  sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::free, {0.4, -0.2, -3.0});
+  scene.bodies[0].angular_velocity_rad_s = {0.0, 5.0, 20.0};
+  sph::solver::GpuEngineOptions options;
+  options.track_wall_reaction = true;
+  auto gpu = sph::solver::make_gpu_engine(scene, sph::generate_particles(scene), options);
+  gpu->release_bodies();
+  const sph::StepDiagnostics d0 = gpu->diagnostics();
+  double force_scale = 0;
+  for (int s = 0; s < 150; ++s) {
+    gpu->step();
+    force_scale = std::max(force_scale, sph::norm(gpu->body_diagnostics()[0].force));
+  }
+  const sph::StepDiagnostics d = gpu->diagnostics();
+  ASSERT_GT(force_scale, 1.0);
+  const sph::Vec3<double> residual = d.momentum - d0.momentum - d.gravity_impulse - d.wall_impulse;
+  const double scale = force_scale * d.time_s + sph::norm(d0.momentum);
+  EXPECT_LT(sph::norm(residual) / scale, sph::test::kMomentumRoundOffFloat)
+      << "residual " << residual.x << " " << residual.y << " " << residual.z;
+}
+
+}  // namespace
