@@ -45,6 +45,9 @@ endif()
 execute_process(COMMAND git rev-parse --short=12 HEAD
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SPH_GIT_COMMIT
   OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(DEFINED SPH_GIT_COMMIT_OVERRIDE)
+  set(SPH_GIT_COMMIT "${SPH_GIT_COMMIT_OVERRIDE}")   # copies without .git (the GPU machine)
+endif()
 if(NOT SPH_GIT_COMMIT)
   set(SPH_GIT_COMMIT "unknown")
 endif()

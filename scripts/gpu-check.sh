@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# One call on the GPU machine (the `device` tool): build, GPU tests, sanitizers, benchmarks.
+#   bash scripts/gpu-check.sh [quick|full]
+# Writes logs and results under $OUT (default ./gpu-out). Prints a short table last.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+OUT=${OUT:-$PWD/gpu-out}
+mkdir -p "$OUT"
+mode=${1:-full}
+export PATH=/usr/local/cuda/bin:$PATH
+log() { echo "== $*" | tee -a "$OUT/summary.txt"; }
+nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.mem --format=csv > "$OUT/gpu.txt" 2>&1
+# The device copy has no .git: the caller passes the commit in SPH_COMMIT.
+commit=${SPH_COMMIT:-$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)}
+echo "$commit" > "$OUT/commit.txt"
+log "GPU: $(tail -1 "$OUT/gpu.txt"); commit $(cat "$OUT/commit.txt")"
+t0=$(date +%s)
+cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 \
+  -DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc -DSPH_GIT_COMMIT_OVERRIDE="$commit" > "$OUT/configure.log" 2>&1 || { log "configure FAILED"; tail -30 "$OUT/configure.log"; exit 1; }
+cmake --build build-gpu -j "$(nproc)" > "$OUT/build.log" 2>&1 || { log "build FAILED"; grep -E "error" "$OUT/build.log" | head -30; exit 1; }
+log "build: $(( $(date +%s) - t0 )) s"
+grep -E "registers|spill" "$OUT/build.log" | grep -E "momentum_kernel|velocity_gradient" -A1 | head -20 > "$OUT/ptxas.txt"
+(cd build-gpu && SPH_REQUIRE_GPU=1 ctest -L '^gpu$' --output-on-failure > "$OUT/ctest-gpu.log" 2>&1); log "gpu tests: $(grep -E 'tests passed|tests failed' "$OUT/ctest-gpu.log")"
+(cd build-gpu && ctest -L '^unit$' -j 8 > "$OUT/ctest-unit.log" 2>&1); log "unit tests: $(grep -E 'tests passed' "$OUT/ctest-unit.log")"
+rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny --engine gpu -q > "$OUT/run-tiny-gpu.log" 2>&1; log "tiny run (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-tiny-gpu.log")"
+rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"
+if command -v compute-sanitizer > /dev/null; then
+  for tool in memcheck racecheck; do
+    rm -rf /tmp/sph-san && compute-sanitizer --tool $tool --error-exitcode 9 ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml \
+      -o /tmp/sph-san --engine gpu -q > "$OUT/sanitizer-$tool.log" 2>&1
+    log "compute-sanitizer $tool: rc=$? $(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizer-$tool.log" | head -1)"
+  done
+fi
+./build-gpu/benchmarks/bench_gpu_engine --benchmark_counters_tabular=true --benchmark_out="$OUT/bench_gpu_engine.json" \
+  --benchmark_out_format=json > "$OUT/bench_gpu_engine.txt" 2>&1
+log "benchmarks:"; grep -E "BM_" "$OUT/bench_gpu_engine.txt" | tee -a "$OUT/summary.txt"
+log "total: $(( $(date +%s) - t0 )) s"
