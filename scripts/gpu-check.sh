@@ -34,4 +34,13 @@ fi
 ./build-gpu/benchmarks/bench_gpu_engine --benchmark_counters_tabular=true --benchmark_out="$OUT/bench_gpu_engine.json" \
   --benchmark_out_format=json > "$OUT/bench_gpu_engine.txt" 2>&1
 log "benchmarks:"; grep -E "BM_" "$OUT/bench_gpu_engine.txt" | tee -a "$OUT/summary.txt"
+# The paper's headline case (footpad 1.5 kg at 4 m/s, 0.6 x 0.6 x 0.35 m, dp = 2 mm) for
+# HEADLINE_SECONDS of wall time; the progress lines give the projected time for its 0.15 s.
+if [[ "${HEADLINE_SECONDS:-0}" -gt 0 ]]; then
+  rm -rf /tmp/sph-headline
+  timeout -s INT "${HEADLINE_SECONDS}" ./build-gpu/app/sph run data/scenes/paper/footpad-case2-v4-m1.5.yaml \
+    -o /tmp/sph-headline --engine gpu > "$OUT/headline.log" 2>&1
+  log "headline case: $(grep -E '^sph: [0-9]+ particles' "$OUT/headline.log")"
+  log "headline progress: $(grep -E '^t = ' "$OUT/headline.log" | tail -1)"
+fi
 log "total: $(( $(date +%s) - t0 )) s"

@@ -18,6 +18,12 @@ __host__ __device__ inline std::int32_t tag_body(std::uint32_t tag) {
   return b == 0xFFFFFF ? -1 : static_cast<std::int32_t>(b);
 }
 
+/// Four packed reals (16 bytes in float, 32 in double): one load per neighbour candidate.
+template <class Real> struct Packed4;
+template <> struct Packed4<float> { using type = float4; };
+template <> struct Packed4<double> { using type = double4_32a; };
+template <class Real> using Real4 = typename Packed4<Real>::type;
+
 template <class Real>
 struct ParticleView {
   Real *x, *y, *z;
@@ -30,6 +36,7 @@ struct ParticleView {
   Real *mass;
   std::uint32_t* tag;
   std::int32_t* id;
+  Real4<Real>* position_mass;  ///< (x, y, z, m) copy of x, y, z, mass, kept in step by the kernels that move particles
   std::uint32_t n;
 };
 

@@ -86,6 +86,7 @@ class GpuEngineT final : public Engine {
   DeviceBuffer<Real> eps_p_, mass_;
   DeviceBuffer<std::uint32_t> tag_;
   DeviceBuffer<std::int32_t> id_;
+  DeviceBuffer<Real4<Real>> position_mass_;
   // Sorting and cells.
   DeviceBuffer<std::uint32_t> keys_[2], order_[2], cell_begin_;
   DeviceBuffer<unsigned char> sort_temp_;
@@ -119,7 +120,7 @@ ParticleView<Real> GpuEngineT<Real>::view() const {
           ay_.get(),  az_.get(),  rho_.get(), rho_next_.get(), sxx_.get(), syy_.get(), szz_.get(),
           sxy_.get(), syz_.get(), sxz_.get(), rxx_.get(), ryy_.get(),  rzz_.get(), rxy_.get(),
           ryz_.get(), rxz_.get(), eps_p_.get(), mass_.get(), tag_.get(), id_.get(),
-          static_cast<std::uint32_t>(n_)};
+          position_mass_.get(), static_cast<std::uint32_t>(n_)};
 }
 
 template <class Real>
@@ -190,6 +191,7 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
         offsets[3 * slot + 1] = static_cast<Real>(ps.body_ry[i]);
         offsets[3 * slot + 2] = static_cast<Real>(ps.body_rz[i]);
       }
+    position_mass_.allocate(n_, "packed positions");
     tag_.allocate(n_, "tags"); tag_.upload(tags);
     id_.allocate(n_, "ids"); id_.upload(ids);
     body_offsets_.allocate(offsets.size(), "body offsets"); body_offsets_.upload(offsets);
@@ -328,6 +330,8 @@ void GpuEngineT<Real>::sort_particles() {
                             scratch_u32_.get());
   SPH_CUDA_CHECK(cudaMemcpy(id_.get(), scratch_u32_.get(), n_ * sizeof(std::int32_t), cudaMemcpyDeviceToDevice));
   SPH_CUDA_CHECK_LAUNCH("gather_kernel");
+  pack_position_mass_kernel<<<g, 256>>>(view());
+  SPH_CUDA_CHECK_LAUNCH("pack_position_mass_kernel");
   cell_begin_kernel<<<blocks_for(n_ + 1, 256), 256>>>(keys_[sorted_key_buffer_].get(), static_cast<std::uint32_t>(n_),
                                                       static_cast<std::uint32_t>(cells), cell_begin_.get());
   SPH_CUDA_CHECK_LAUNCH("cell_begin_kernel");
@@ -580,11 +584,12 @@ double gpu_free_memory_bytes(int device) {
 }
 
 double gpu_bytes_per_particle(GpuPrecision precision) {
-  // 27 real fields (x, v, a: 9; density x2; stress 6; R 6; plastic strain; mass) + tag + id
-  // + 4 sort words (keys and values, double-buffered) + 2 scratch words, plus the cell table
-  // and CUB temporary storage (about 1 word).
+  // 27 real fields (x, v, a: 9; density x2; stress 6; R 6; plastic strain; mass) + the packed
+  // (x, y, z, m) copy (4 reals) + tag + id + 4 sort words (keys and values, double-buffered)
+  // + 2 scratch words (one real, one 32-bit), plus the cell table and CUB temporary storage
+  // (about 1 word).
   const double real = precision == GpuPrecision::float32 ? 4.0 : 8.0;
-  return 27.0 * real + 2 * 4.0 + 4 * 4.0 + real + 4.0 + 4.0;
+  return 31.0 * real + 2 * 4.0 + 4 * 4.0 + real + 4.0 + 4.0;
 }
 
 std::unique_ptr<Engine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,

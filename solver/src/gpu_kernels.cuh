@@ -70,6 +70,7 @@ __device__ inline void place_body_particle(ParticleView<Real> p, std::uint32_t i
     p.x[i] = pose.position.x + r.x;
     p.y[i] = pose.position.y + r.y;
     p.z[i] = pose.position.z + r.z;
+    p.position_mass[i] = {p.x[i], p.y[i], p.z[i], p.mass[i]};
   }
   const Vec3<Real> v = pose.velocity + cross(pose.angular_velocity, r);
   p.vx[i] = v.x;
@@ -95,7 +96,10 @@ __global__ void __launch_bounds__(kBlock) kick_drift_kernel(ParticleView<Real> p
         removed = 0.5 * static_cast<double>(p.mass[i]) * (1.0 - static_cast<double>(damping * damping)) * e0;
       }
       p.vx[i] = vx; p.vy[i] = vy; p.vz[i] = vz;
-      p.x[i] += drift_dt * vx; p.y[i] += drift_dt * vy; p.z[i] += drift_dt * vz;
+      if (drift_dt != Real(0)) {
+        p.x[i] += drift_dt * vx; p.y[i] += drift_dt * vy; p.z[i] += drift_dt * vz;
+        p.position_mass[i] = {p.x[i], p.y[i], p.z[i], p.mass[i]};
+      }
     } else if (kind == kBody) {
       place_body_particle(p, i, poses, body_offsets, first_body_id, drift_dt != Real(0));
     }
@@ -120,13 +124,13 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<
     Mat3<Real> velocity_gradient;
     Real density_rate = 0;
     for_each_candidate(cells, i, [&](std::uint32_t j) {
-      const Vec3<Real> x_ij{xi.x - __ldg(p.x + j), xi.y - __ldg(p.y + j), xi.z - __ldg(p.z + j)};
+      const Real4<Real> pj = p.position_mass[j];
+      const Vec3<Real> x_ij{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
       const Real r2 = norm2(x_ij);
       if (r2 >= support2 || j == i || r2 == Real(0)) return;
       const Vec3<Real> grad_w = kernel.gradient_factor(math::sqrt(r2)) * x_ij;
       const Vec3<Real> v_ij{vi.x - __ldg(p.vx + j), vi.y - __ldg(p.vy + j), vi.z - __ldg(p.vz + j)};
-      accumulate_velocity_gradient(velocity_gradient, density_rate, __ldg(p.mass + j), __ldg(p.density + j), v_ij,
-                                   grad_w);
+      accumulate_velocity_gradient(velocity_gradient, density_rate, pj.w, __ldg(p.density + j), v_ij, grad_w);
     });
     const Real rho = p.density[i];
     const Real rho_new = rho + dt * density_rate;
@@ -181,8 +185,8 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
       Vec3<Real> acc{};
       Real v_sum = 0, as_sum = 0;
       for_each_candidate(cells, i, [&](std::uint32_t j) {
-        const Vec3<Real> x_ij{pi.position.x - __ldg(p.x + j), pi.position.y - __ldg(p.y + j),
-                              pi.position.z - __ldg(p.z + j)};
+        const Real4<Real> pj = p.position_mass[j];
+        const Vec3<Real> x_ij{pi.position.x - pj.x, pi.position.y - pj.y, pi.position.z - pj.z};
         const Real r2 = norm2(x_ij);
         if (r2 >= support2 || j == i || r2 == Real(0)) return;
         const std::uint32_t tag_j = __ldg(p.tag + j);
@@ -193,7 +197,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
         const Real r = math::sqrt(r2);
         const Vec3<Real> grad_w = kernel.gradient_factor(r) * x_ij;
         const MomentumPair<Real> pair =
-            momentum_pair(pi, load_point(p, j, constrained_modulus), __ldg(p.mass + j), kernel.value(r), grad_w, prm);
+            momentum_pair(pi, load_point(p, j, constrained_modulus), pj.w, kernel.value(r), grad_w, prm);
         acc += pair.acceleration;
         v_sum += pair.viscous_power;
         as_sum += pair.artificial_stress_power;
@@ -274,6 +278,13 @@ __global__ void cell_begin_kernel(const std::uint32_t* sorted_keys, std::uint32_
   const std::uint32_t lo = i == 0 ? 0 : sorted_keys[i - 1] + 1;
   const std::uint32_t hi = i == n ? cells : sorted_keys[i];
   for (std::uint32_t c = lo; c <= hi && c <= cells; ++c) cell_begin[c] = i;
+}
+
+/// position_mass = (x, y, z, m) for every particle.
+template <class Real>
+__global__ void pack_position_mass_kernel(ParticleView<Real> p) {
+  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < p.n) p.position_mass[i] = {p.x[i], p.y[i], p.z[i], p.mass[i]};
 }
 
 template <class T>
