@@ -12,7 +12,12 @@ cmake --build --preset default -j "$jobs"
 labels=${SPH_TEST_LABELS:-"unit verification slow gpu"}
 status=0
 for label in $labels; do
-  echo "=== ctest -L ^${label}\$ ==="
+  count=$(ctest --preset default -N -L "^${label}\$" | sed -n 's/^Total Tests: //p')
+  if [[ "${count:-0}" -eq 0 ]]; then
+    echo "=== label ${label}: no tests in this build ==="
+    continue
+  fi
+  echo "=== ctest -L ^${label}\$ (${count} tests) ==="
   ctest --preset default -L "^${label}\$" -j "$jobs" || status=1
 done
 exit $status

@@ -17,13 +17,30 @@
 
 namespace {
 
-void require_gpu_or_skip() {
+/// Why no GPU can be used ("" if one can).
+std::string no_gpu_reason() {
   std::string why;
-  if (sph::solver::gpu_usable(&why)) return;
-  const char* require = std::getenv("SPH_REQUIRE_GPU");
-  if (require && std::string(require) == "1") FAIL() << "SPH_REQUIRE_GPU=1 but " << why;
-  GTEST_SKIP() << "no usable GPU: " << why;
+  return sph::solver::gpu_usable(&why) ? std::string() : why;
 }
+
+bool gpu_required() {
+  const char* require = std::getenv("SPH_REQUIRE_GPU");
+  return require != nullptr && std::string(require) == "1";
+}
+
+}  // namespace
+
+// A macro, not a function: GTEST_SKIP and FAIL return from the function they are written in.
+#define SPH_SKIP_WITHOUT_GPU()                                                        \
+  do {                                                                                \
+    const std::string why_no_gpu = no_gpu_reason();                                   \
+    if (!why_no_gpu.empty()) {                                                        \
+      if (gpu_required()) FAIL() << "SPH_REQUIRE_GPU=1 but " << why_no_gpu;           \
+      GTEST_SKIP() << "no usable GPU: " << why_no_gpu;                                \
+    }                                                                                 \
+  } while (0)
+
+namespace {
 
 /// A footpad impact with more than 50 000 particles: dp = 4 mm, 0.2 x 0.2 x 0.08 m bed.
 sph::Scene comparison_scene() {
@@ -65,7 +82,7 @@ Fields fields_by_id(const sph::ParticleSet& p, const sph::ParticleSet& initial) 
 }
 
 TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
-  require_gpu_or_skip();
+  SPH_SKIP_WITHOUT_GPU();
   const sph::Scene scene = comparison_scene();
   const sph::ParticleSet initial = sph::generate_particles(scene);
   ASSERT_GE(initial.size(), 50000u);
@@ -90,7 +107,7 @@ TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
 }
 
 TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
-  require_gpu_or_skip();
+  SPH_SKIP_WITHOUT_GPU();
   sph::Scene scene = comparison_scene();
   const sph::ParticleSet initial = sph::generate_particles(scene);
   sph::reference::CpuEngine cpu(scene, initial);
@@ -113,7 +130,7 @@ TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
 }
 
 TEST(GpuVsCpu, MomentumIsConservedOnTheGpu) {
-  require_gpu_or_skip();
+  SPH_SKIP_WITHOUT_GPU();
   sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::free, {0.4, -0.2, -3.0});
   scene.bodies[0].angular_velocity_rad_s = {0.0, 5.0, 20.0};
   sph::solver::GpuEngineOptions options;

@@ -1,0 +1,5 @@
+# The program end to end, as a user runs it (python3 from Debian).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME cli_end_to_end COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py $<TARGET_FILE:sph>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_end_to_end PROPERTIES LABELS verification TIMEOUT 900)
