@@ -44,3 +44,8 @@ if [[ "${HEADLINE_SECONDS:-0}" -gt 0 ]]; then
   log "headline progress: $(grep -E '^t = ' "$OUT/headline.log" | tail -1)"
 fi
 log "total: $(( $(date +%s) - t0 )) s"
+# At most 8 files come back from the device machine: bundle the long logs.
+cat "$OUT"/sanitizer-*.log > "$OUT/sanitizers.log" 2>/dev/null
+(cd "$OUT" && tar czf logs.tar.gz configure.log build.log ctest-unit.log run-tiny-*.log bench_gpu_engine.txt gpu.txt \
+  commit.txt sanitizer-*.log 2>/dev/null && rm -f configure.log build.log ctest-unit.log run-tiny-*.log \
+  bench_gpu_engine.txt gpu.txt commit.txt sanitizer-*.log)

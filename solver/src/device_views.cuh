@@ -24,21 +24,35 @@ template <> struct Packed4<float> { using type = float4; };
 template <> struct Packed4<double> { using type = double4_32a; };
 template <class Real> using Real4 = typename Packed4<Real>::type;
 
+/// Device particle state as packed 4-vectors (16 bytes each in float), so that a neighbour's
+/// data arrive in few wide loads:
+///   position_mass (x, y, z, m)         velocity_density (vx, vy, vz, rho)
+///   stress_a (sxx, syy, szz, sxy)      stress_b (syz, sxz, Rxx, Ryy)   stress_c (Rzz, Rxy, Ryz, Rxz)
+///   acceleration_strain (ax, ay, az, accumulated plastic strain)
+/// R is the artificial stress (Eq. 20). density_next holds pass A's new density until the
+/// following drift folds it into velocity_density (neighbours read rho during pass A).
 template <class Real>
 struct ParticleView {
-  Real *x, *y, *z;
-  Real *vx, *vy, *vz;
-  Real *ax, *ay, *az;
-  Real *density, *density_next;
-  Real *sxx, *syy, *szz, *sxy, *syz, *sxz;
-  Real *rxx, *ryy, *rzz, *rxy, *ryz, *rxz;
-  Real *plastic_strain;
-  Real *mass;
+  Real4<Real>* position_mass;
+  Real4<Real>* velocity_density;
+  Real4<Real>* stress_a;
+  Real4<Real>* stress_b;
+  Real4<Real>* stress_c;
+  Real4<Real>* acceleration_strain;
+  Real* density_next;
   std::uint32_t* tag;
   std::int32_t* id;
-  Real4<Real>* position_mass;  ///< (x, y, z, m) copy of x, y, z, mass, kept in step by the kernels that move particles
   std::uint32_t n;
 };
+
+template <class Real>
+__host__ __device__ inline Sym3<Real> stress_of(const Real4<Real>& a, const Real4<Real>& b) {
+  return {a.x, a.y, a.z, a.w, b.x, b.y};
+}
+template <class Real>
+__host__ __device__ inline Sym3<Real> artificial_stress_of(const Real4<Real>& b, const Real4<Real>& c) {
+  return {b.z, b.w, c.x, c.y, c.z, c.w};
+}
 
 /// Cell grid of the last sort: particle i lies (at sort time) in cell cell_key[i]; the
 /// particles of cells [a, b] along one x-row are the contiguous range

@@ -80,17 +80,15 @@ class GpuEngineT final : public Engine {
   std::size_t n_ = 0;
   DruckerPragerMaterial<Real> material_;
   double h_, dp_, cell_size_, c0_;
-  // Particle arrays (structure of arrays).
-  DeviceBuffer<Real> x_, y_, z_, vx_, vy_, vz_, ax_, ay_, az_, rho_, rho_next_;
-  DeviceBuffer<Real> sxx_, syy_, szz_, sxy_, syz_, sxz_, rxx_, ryy_, rzz_, rxy_, ryz_, rxz_;
-  DeviceBuffer<Real> eps_p_, mass_;
+  // Particle state as packed 4-vectors (device_views.cuh).
+  DeviceBuffer<Real4<Real>> position_mass_, velocity_density_, stress_a_, stress_b_, stress_c_, acceleration_strain_;
+  DeviceBuffer<Real> density_next_;
   DeviceBuffer<std::uint32_t> tag_;
   DeviceBuffer<std::int32_t> id_;
-  DeviceBuffer<Real4<Real>> position_mass_;
   // Sorting and cells.
   DeviceBuffer<std::uint32_t> keys_[2], order_[2], cell_begin_;
   DeviceBuffer<unsigned char> sort_temp_;
-  DeviceBuffer<Real> scratch_real_;
+  DeviceBuffer<Real4<Real>> scratch4_;
   DeviceBuffer<std::uint32_t> scratch_u32_;
   DeviceBuffer<int> box_;
   int dims_[3] = {1, 1, 1};
@@ -116,11 +114,8 @@ class GpuEngineT final : public Engine {
 
 template <class Real>
 ParticleView<Real> GpuEngineT<Real>::view() const {
-  return {x_.get(),   y_.get(),   z_.get(),   vx_.get(),  vy_.get(),   vz_.get(),   ax_.get(),
-          ay_.get(),  az_.get(),  rho_.get(), rho_next_.get(), sxx_.get(), syy_.get(), szz_.get(),
-          sxy_.get(), syz_.get(), sxz_.get(), rxx_.get(), ryy_.get(),  rzz_.get(), rxy_.get(),
-          ryz_.get(), rxz_.get(), eps_p_.get(), mass_.get(), tag_.get(), id_.get(),
-          position_mass_.get(), static_cast<std::uint32_t>(n_)};
+  return {position_mass_.get(), velocity_density_.get(), stress_a_.get(), stress_b_.get(), stress_c_.get(),
+          acceleration_strain_.get(), density_next_.get(), tag_.get(), id_.get(), static_cast<std::uint32_t>(n_)};
 }
 
 template <class Real>
@@ -153,21 +148,26 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   cell_size_ = 2.0 * h_ + options_.skin_ratio * dp_;
   c0_ = p_wave_speed(m, scene_.material.density_kg_m3);
   try {
-    auto upload = [this](DeviceBuffer<Real>& d, const std::vector<double>& h, const char* name) {
+    auto upload4 = [this](DeviceBuffer<Real4<Real>>& d, const char* name, auto&& component) {
+      std::vector<Real4<Real>> h(n_);
+      for (std::size_t i = 0; i < n_; ++i)
+        h[i] = {Real(component(i, 0)), Real(component(i, 1)), Real(component(i, 2)), Real(component(i, 3))};
       d.allocate(n_, name);
-      std::vector<Real> tmp(h.begin(), h.end());
-      d.upload(tmp);
+      d.upload(h);
     };
-    upload(x_, ps.x, "x"); upload(y_, ps.y, "y"); upload(z_, ps.z, "z");
-    upload(vx_, ps.vx, "vx"); upload(vy_, ps.vy, "vy"); upload(vz_, ps.vz, "vz");
-    upload(rho_, ps.density, "density");
-    upload(sxx_, ps.sxx, "stress"); upload(syy_, ps.syy, "stress"); upload(szz_, ps.szz, "stress");
-    upload(sxy_, ps.sxy, "stress"); upload(syz_, ps.syz, "stress"); upload(sxz_, ps.sxz, "stress");
-    upload(eps_p_, ps.plastic_strain, "plastic strain"); upload(mass_, ps.mass, "mass");
-    for (DeviceBuffer<Real>* b : {&ax_, &ay_, &az_, &rho_next_, &rxx_, &ryy_, &rzz_, &rxy_, &ryz_, &rxz_}) {
-      b->allocate(n_, "particle field");
-      b->fill_zero();
-    }
+    upload4(position_mass_, "positions", [&](std::size_t i, int c) {
+      return c == 0 ? ps.x[i] : c == 1 ? ps.y[i] : c == 2 ? ps.z[i] : ps.mass[i];
+    });
+    upload4(velocity_density_, "velocities", [&](std::size_t i, int c) {
+      return c == 0 ? ps.vx[i] : c == 1 ? ps.vy[i] : c == 2 ? ps.vz[i] : ps.density[i];
+    });
+    upload4(stress_a_, "stresses", [&](std::size_t i, int c) {
+      return c == 0 ? ps.sxx[i] : c == 1 ? ps.syy[i] : c == 2 ? ps.szz[i] : ps.sxy[i];
+    });
+    upload4(stress_b_, "stresses", [&](std::size_t i, int c) { return c == 0 ? ps.syz[i] : c == 1 ? ps.sxz[i] : 0.0; });
+    upload4(stress_c_, "artificial stresses", [](std::size_t, int) { return 0.0; });
+    upload4(acceleration_strain_, "accelerations", [&](std::size_t i, int c) { return c == 3 ? ps.plastic_strain[i] : 0.0; });
+    density_next_.allocate(n_, "densities");
     std::vector<std::uint32_t> tags(n_);
     std::vector<std::int32_t> ids(n_);
     std::vector<Real> offsets;
@@ -191,7 +191,6 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
         offsets[3 * slot + 1] = static_cast<Real>(ps.body_ry[i]);
         offsets[3 * slot + 2] = static_cast<Real>(ps.body_rz[i]);
       }
-    position_mass_.allocate(n_, "packed positions");
     tag_.allocate(n_, "tags"); tag_.upload(tags);
     id_.allocate(n_, "ids"); id_.upload(ids);
     body_offsets_.allocate(offsets.size(), "body offsets"); body_offsets_.upload(offsets);
@@ -199,7 +198,7 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
       keys_[k].allocate(n_, "sort keys");
       order_[k].allocate(n_, "sort values");
     }
-    scratch_real_.allocate(n_, "sort scratch");
+    scratch4_.allocate(n_, "sort scratch");
     scratch_u32_.allocate(n_, "sort scratch");
     box_.allocate(6, "bounding box");
     scalars_.allocate(1, "step scalars");
@@ -243,7 +242,6 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
         scalars_.get());
   });
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel (initial)");
-  rho_.swap(rho_next_);
   pass_momentum(Real(0));
 }
 
@@ -263,7 +261,7 @@ void GpuEngineT<Real>::release_bodies() {
     }
   }
   upload_poses();
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), poses_.get(),
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (release)");
 }
@@ -289,8 +287,8 @@ void GpuEngineT<Real>::sort_particles() {
   const int big = 0x7FFFFFFF;
   const int init[6] = {big, big, big, -big, -big, -big};
   SPH_CUDA_CHECK(cudaMemcpy(box_.get(), init, sizeof init, cudaMemcpyHostToDevice));
-  bounding_box_kernel<<<blocks_for(n_, 256), 256>>>(x_.get(), y_.get(), z_.get(), static_cast<std::uint32_t>(n_),
-                                                    box_.get());
+  bounding_box_kernel<Real><<<blocks_for(n_, 256), 256>>>(position_mass_.get(), static_cast<std::uint32_t>(n_),
+                                                          box_.get());
   SPH_CUDA_CHECK_LAUNCH("bounding_box_kernel");
   int box[6];
   SPH_CUDA_CHECK(cudaMemcpy(box, box_.get(), sizeof box, cudaMemcpyDeviceToHost));
@@ -305,9 +303,9 @@ void GpuEngineT<Real>::sort_particles() {
   if (cells > 0xFFFFFFF0u || !std::isfinite(lo[0] + lo[1] + lo[2]))
     throw std::runtime_error("GPU engine: particles spread over too many cells (a runaway or non-finite particle)");
   if (cell_begin_.size() < cells + 1) cell_begin_.allocate(std::max(cells + 1, cell_begin_.size() * 5 / 4), "cell table");
-  cell_key_kernel<<<blocks_for(n_, 256), 256>>>(x_.get(), y_.get(), z_.get(), static_cast<std::uint32_t>(n_),
-                                                Real(lo[0]), Real(lo[1]), Real(lo[2]), Real(1.0 / cell_size_), dims_[0],
-                                                dims_[1], dims_[2], keys_[0].get(), order_[0].get());
+  cell_key_kernel<Real><<<blocks_for(n_, 256), 256>>>(position_mass_.get(), static_cast<std::uint32_t>(n_),
+                                                      Real(lo[0]), Real(lo[1]), Real(lo[2]), Real(1.0 / cell_size_),
+                                                      dims_[0], dims_[1], dims_[2], keys_[0].get(), order_[0].get());
   SPH_CUDA_CHECK_LAUNCH("cell_key_kernel");
   int bits = 1;
   while (bits < 32 && (std::size_t{1} << bits) < cells) ++bits;
@@ -317,21 +315,19 @@ void GpuEngineT<Real>::sort_particles() {
   sorted_key_buffer_ = k.Current() == keys_[0].get() ? 0 : 1;
   const std::uint32_t* order = v.Current();
   const unsigned g = blocks_for(n_, 256);
-  auto gather = [&](DeviceBuffer<Real>& field) {
-    gather_kernel<<<g, 256>>>(field.get(), order, static_cast<std::uint32_t>(n_), scratch_real_.get());
-    field.swap(scratch_real_);
-  };
-  for (DeviceBuffer<Real>* f : {&x_, &y_, &z_, &vx_, &vy_, &vz_, &ax_, &ay_, &az_, &rho_, &sxx_, &syy_, &szz_, &sxy_,
-                                &syz_, &sxz_, &eps_p_, &mass_})
-    gather(*f);
+  // R (in stress_b/c) is recomputed by pass A before pass B reads it, but it shares the
+  // 4-vectors with the stress, so all of them travel.
+  for (DeviceBuffer<Real4<Real>>* f :
+       {&position_mass_, &velocity_density_, &stress_a_, &stress_b_, &stress_c_, &acceleration_strain_}) {
+    gather_kernel<<<g, 256>>>(f->get(), order, static_cast<std::uint32_t>(n_), scratch4_.get());
+    f->swap(scratch4_);
+  }
   gather_kernel<<<g, 256>>>(tag_.get(), order, static_cast<std::uint32_t>(n_), scratch_u32_.get());
   tag_.swap(scratch_u32_);
   gather_kernel<<<g, 256>>>(reinterpret_cast<const std::uint32_t*>(id_.get()), order, static_cast<std::uint32_t>(n_),
                             scratch_u32_.get());
   SPH_CUDA_CHECK(cudaMemcpy(id_.get(), scratch_u32_.get(), n_ * sizeof(std::int32_t), cudaMemcpyDeviceToDevice));
   SPH_CUDA_CHECK_LAUNCH("gather_kernel");
-  pack_position_mass_kernel<<<g, 256>>>(view());
-  SPH_CUDA_CHECK_LAUNCH("pack_position_mass_kernel");
   cell_begin_kernel<<<blocks_for(n_ + 1, 256), 256>>>(keys_[sorted_key_buffer_].get(), static_cast<std::uint32_t>(n_),
                                                       static_cast<std::uint32_t>(cells), cell_begin_.get());
   SPH_CUDA_CHECK_LAUNCH("cell_begin_kernel");
@@ -399,7 +395,7 @@ void GpuEngineT<Real>::step() {
   gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
   upload_poses();
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, half, damping, poses_.get(),
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, half, damping, false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel");
   with_device_kernel([&](auto kernel) {
@@ -408,14 +404,13 @@ void GpuEngineT<Real>::step() {
         static_cast<Real>(scene_.numerics.artificial_stress_epsilon), scalars_.get());
   });
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel");
-  rho_.swap(rho_next_);
   StepScalars first{};
   SPH_CUDA_CHECK(cudaMemcpy(&first, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   accumulated_.plastic_dissipated += first.plastic_work;
   accumulated_.damping_removed += first.damping_removed;
   for (HostBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
   upload_poses();
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), half, Real(1), poses_.get(),
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), half, Real(1), true, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (drift)");
   pass_momentum(half);
@@ -424,7 +419,7 @@ void GpuEngineT<Real>::step() {
   gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
   upload_poses();
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, Real(0), damping, poses_.get(),
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, Real(0), damping, false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (kick)");
   StepScalars last_kick{};
@@ -510,17 +505,19 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
 template <class Real>
 void GpuEngineT<Real>::copy_particles(ParticleSet& out) {
   out.resize(n_);
-  std::vector<Real> tmp(n_);
-  auto down = [&](const DeviceBuffer<Real>& d, std::vector<double>& h) {
-    d.download(tmp.data(), n_);
-    for (std::size_t i = 0; i < n_; ++i) h[i] = static_cast<double>(tmp[i]);
-  };
-  down(x_, out.x); down(y_, out.y); down(z_, out.z);
-  down(vx_, out.vx); down(vy_, out.vy); down(vz_, out.vz);
-  down(mass_, out.mass); down(rho_, out.density);
-  down(sxx_, out.sxx); down(syy_, out.syy); down(szz_, out.szz);
-  down(sxy_, out.sxy); down(syz_, out.syz); down(sxz_, out.sxz);
-  down(eps_p_, out.plastic_strain);
+  std::vector<Real4<Real>> x(n_), v(n_), sa(n_), sb(n_), ae(n_);
+  position_mass_.download(x.data(), n_);
+  velocity_density_.download(v.data(), n_);
+  stress_a_.download(sa.data(), n_);
+  stress_b_.download(sb.data(), n_);
+  acceleration_strain_.download(ae.data(), n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    out.x[i] = x[i].x; out.y[i] = x[i].y; out.z[i] = x[i].z; out.mass[i] = x[i].w;
+    out.vx[i] = v[i].x; out.vy[i] = v[i].y; out.vz[i] = v[i].z; out.density[i] = v[i].w;
+    out.sxx[i] = sa[i].x; out.syy[i] = sa[i].y; out.szz[i] = sa[i].z; out.sxy[i] = sa[i].w;
+    out.syz[i] = sb[i].x; out.sxz[i] = sb[i].y;
+    out.plastic_strain[i] = ae[i].w;
+  }
   std::vector<std::uint32_t> tags(n_);
   std::vector<std::int32_t> ids(n_);
   tag_.download(tags.data(), n_);
@@ -584,12 +581,11 @@ double gpu_free_memory_bytes(int device) {
 }
 
 double gpu_bytes_per_particle(GpuPrecision precision) {
-  // 27 real fields (x, v, a: 9; density x2; stress 6; R 6; plastic strain; mass) + the packed
-  // (x, y, z, m) copy (4 reals) + tag + id + 4 sort words (keys and values, double-buffered)
-  // + 2 scratch words (one real, one 32-bit), plus the cell table and CUB temporary storage
-  // (about 1 word).
+  // Six packed 4-vectors (24 reals) + density_next + a 4-vector sort scratch (4 reals) + tag
+  // + id + 4 sort words (keys and values, double-buffered) + a 32-bit scratch, plus the cell
+  // table and CUB temporary storage (about 1 word).
   const double real = precision == GpuPrecision::float32 ? 4.0 : 8.0;
-  return 31.0 * real + 2 * 4.0 + 4 * 4.0 + real + 4.0 + 4.0;
+  return 29.0 * real + 2 * 4.0 + 4 * 4.0 + 4.0 + 4.0;
 }
 
 std::unique_ptr<Engine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,

@@ -60,48 +60,52 @@ __device__ inline void for_each_candidate(const CellView& cells, std::uint32_t i
 /// Body particles follow their body's pose (Eq. 29); `set_position` false updates only v.
 template <class Real>
 __device__ inline void place_body_particle(ParticleView<Real> p, std::uint32_t i, const BodyPose<Real>* poses,
-                                           const Real* body_offsets, std::uint32_t first_body_id, bool set_position) {
+                                           const Real* body_offsets, std::uint32_t first_body_id, bool set_position,
+                                           Real density) {
   const std::int32_t b = tag_body(p.tag[i]);
   const BodyPose<Real> pose = poses[b];
   const std::uint32_t slot = static_cast<std::uint32_t>(p.id[i]) - first_body_id;
   const Vec3<Real> r = rotate(pose.orientation, Vec3<Real>{body_offsets[3 * slot], body_offsets[3 * slot + 1],
                                                           body_offsets[3 * slot + 2]});
   if (set_position) {
-    p.x[i] = pose.position.x + r.x;
-    p.y[i] = pose.position.y + r.y;
-    p.z[i] = pose.position.z + r.z;
-    p.position_mass[i] = {p.x[i], p.y[i], p.z[i], p.mass[i]};
+    const Real m = p.position_mass[i].w;
+    p.position_mass[i] = {pose.position.x + r.x, pose.position.y + r.y, pose.position.z + r.z, m};
   }
   const Vec3<Real> v = pose.velocity + cross(pose.angular_velocity, r);
-  p.vx[i] = v.x;
-  p.vy[i] = v.y;
-  p.vz[i] = v.z;
+  p.velocity_density[i] = {v.x, v.y, v.z, density};
 }
 
 /// Soil: v += kick_dt a (with settling damping), then x += drift_dt v. Bodies: from poses.
+/// With fold_density, rho <- density_next (after pass A) for every particle.
 template <class Real, int kBlock>
 __global__ void __launch_bounds__(kBlock) kick_drift_kernel(ParticleView<Real> p, Real kick_dt, Real drift_dt,
-                                                            Real damping, const BodyPose<Real>* poses,
+                                                            Real damping, bool fold_density, const BodyPose<Real>* poses,
                                                             const Real* body_offsets, std::uint32_t first_body_id,
                                                             StepScalars* scalars) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double removed = 0;
   if (i < p.n) {
     const std::uint8_t kind = tag_kind(p.tag[i]);
+    Real4<Real> vr = p.velocity_density[i];
+    if (fold_density) vr.w = p.density_next[i];
     if (kind == kSoil) {
-      Real vx = p.vx[i] + kick_dt * p.ax[i], vy = p.vy[i] + kick_dt * p.ay[i], vz = p.vz[i] + kick_dt * p.az[i];
+      const Real4<Real> a = p.acceleration_strain[i];
+      Real vx = vr.x + kick_dt * a.x, vy = vr.y + kick_dt * a.y, vz = vr.z + kick_dt * a.z;
       if (damping < Real(1)) {
         const double e0 = static_cast<double>(vx * vx + vy * vy + vz * vz);
         vx *= damping; vy *= damping; vz *= damping;
-        removed = 0.5 * static_cast<double>(p.mass[i]) * (1.0 - static_cast<double>(damping * damping)) * e0;
+        removed = 0.5 * static_cast<double>(p.position_mass[i].w) * (1.0 - static_cast<double>(damping * damping)) * e0;
       }
-      p.vx[i] = vx; p.vy[i] = vy; p.vz[i] = vz;
+      p.velocity_density[i] = {vx, vy, vz, vr.w};
       if (drift_dt != Real(0)) {
-        p.x[i] += drift_dt * vx; p.y[i] += drift_dt * vy; p.z[i] += drift_dt * vz;
-        p.position_mass[i] = {p.x[i], p.y[i], p.z[i], p.mass[i]};
+        Real4<Real> x = p.position_mass[i];
+        x.x += drift_dt * vx; x.y += drift_dt * vy; x.z += drift_dt * vz;
+        p.position_mass[i] = x;
       }
     } else if (kind == kBody) {
-      place_body_particle(p, i, poses, body_offsets, first_body_id, drift_dt != Real(0));
+      place_body_particle(p, i, poses, body_offsets, first_body_id, drift_dt != Real(0), vr.w);
+    } else if (fold_density) {
+      p.velocity_density[i] = vr;
     }
   }
   block_add<kBlock>(removed, &scalars->damping_removed);
@@ -118,31 +122,35 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double plastic_work = 0;
   if (i < p.n) {
-    const Vec3<Real> xi{p.x[i], p.y[i], p.z[i]};
-    const Vec3<Real> vi{p.vx[i], p.vy[i], p.vz[i]};
+    const Real4<Real> xi = p.position_mass[i];
+    const Real4<Real> vi = p.velocity_density[i];
     const Real support2 = kernel.support_radius() * kernel.support_radius();
     Mat3<Real> velocity_gradient;
     Real density_rate = 0;
     for_each_candidate(cells, i, [&](std::uint32_t j) {
-      const Real4<Real> pj = p.position_mass[j];
-      const Vec3<Real> x_ij{xi.x - pj.x, xi.y - pj.y, xi.z - pj.z};
+      const Real4<Real> xj = p.position_mass[j];
+      const Vec3<Real> x_ij{xi.x - xj.x, xi.y - xj.y, xi.z - xj.z};
       const Real r2 = norm2(x_ij);
       if (r2 >= support2 || j == i || r2 == Real(0)) return;
+      const Real4<Real> vj = p.velocity_density[j];
       const Vec3<Real> grad_w = kernel.gradient_factor(math::sqrt(r2)) * x_ij;
-      const Vec3<Real> v_ij{vi.x - __ldg(p.vx + j), vi.y - __ldg(p.vy + j), vi.z - __ldg(p.vz + j)};
-      accumulate_velocity_gradient(velocity_gradient, density_rate, pj.w, __ldg(p.density + j), v_ij, grad_w);
+      accumulate_velocity_gradient(velocity_gradient, density_rate, xj.w, vj.w,
+                                   Vec3<Real>{vi.x - vj.x, vi.y - vj.y, vi.z - vj.z}, grad_w);
     });
-    const Real rho = p.density[i];
+    const Real rho = vi.w;
     const Real rho_new = rho + dt * density_rate;
     p.density_next[i] = rho_new;
-    const Sym3<Real> stress{p.sxx[i], p.syy[i], p.szz[i], p.sxy[i], p.syz[i], p.sxz[i]};
-    const StressUpdate<Real> u = drucker_prager_update(stress, velocity_gradient, dt, material);
-    p.sxx[i] = u.stress.xx; p.syy[i] = u.stress.yy; p.szz[i] = u.stress.zz;
-    p.sxy[i] = u.stress.xy; p.syz[i] = u.stress.yz; p.sxz[i] = u.stress.xz;
-    p.plastic_strain[i] += u.plastic_strain_increment;
-    plastic_work = static_cast<double>(p.mass[i] / rho) * static_cast<double>(u.plastic_work_density);
+    Real4<Real> sa = p.stress_a[i], sb = p.stress_b[i], sc;
+    const StressUpdate<Real> u = drucker_prager_update(stress_of<Real>(sa, sb), velocity_gradient, dt, material);
     const Sym3<Real> r = artificial_stress(u.stress, rho_new, artificial_stress_epsilon);
-    p.rxx[i] = r.xx; p.ryy[i] = r.yy; p.rzz[i] = r.zz; p.rxy[i] = r.xy; p.ryz[i] = r.yz; p.rxz[i] = r.xz;
+    sa = {u.stress.xx, u.stress.yy, u.stress.zz, u.stress.xy};
+    sb = {u.stress.yz, u.stress.xz, r.xx, r.yy};
+    sc = {r.zz, r.xy, r.yz, r.xz};
+    p.stress_a[i] = sa;
+    p.stress_b[i] = sb;
+    p.stress_c[i] = sc;
+    p.acceleration_strain[i].w += u.plastic_strain_increment;
+    plastic_work = static_cast<double>(xi.w / rho) * static_cast<double>(u.plastic_work_density);
   }
   block_add<kBlock>(plastic_work, &scalars->plastic_work);
 }
@@ -152,15 +160,18 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<
 // of |a| and of the soil speed after the coming kick, for the next time step.
 
 template <class Real>
-__device__ inline MomentumPoint<Real> load_point(const ParticleView<Real>& p, std::uint32_t k, Real constrained_modulus) {
+__device__ inline MomentumPoint<Real> load_point(const ParticleView<Real>& p, std::uint32_t k, const Real4<Real>& x,
+                                                 Real constrained_modulus, bool& tensile) {
+  const Real4<Real> v = p.velocity_density[k];
+  const Real4<Real> a = p.stress_a[k], b = p.stress_b[k], c = p.stress_c[k];
   MomentumPoint<Real> m;
-  m.position = {__ldg(p.x + k), __ldg(p.y + k), __ldg(p.z + k)};
-  m.velocity = {__ldg(p.vx + k), __ldg(p.vy + k), __ldg(p.vz + k)};
-  m.density = __ldg(p.density + k);
-  m.sound_speed = math::sqrt(constrained_modulus / m.density);
-  m.stress = {__ldg(p.sxx + k), __ldg(p.syy + k), __ldg(p.szz + k), __ldg(p.sxy + k), __ldg(p.syz + k), __ldg(p.sxz + k)};
-  m.artificial_stress = {__ldg(p.rxx + k), __ldg(p.ryy + k), __ldg(p.rzz + k),
-                         __ldg(p.rxy + k), __ldg(p.ryz + k), __ldg(p.rxz + k)};
+  m.position = {x.x, x.y, x.z};
+  m.velocity = {v.x, v.y, v.z};
+  m.density = v.w;
+  m.sound_speed = math::sqrt(constrained_modulus / v.w);
+  m.stress = stress_of<Real>(a, b);
+  m.artificial_stress = artificial_stress_of<Real>(b, c);
+  tensile = b.z != Real(0) || b.w != Real(0) || c.x != Real(0) || c.y != Real(0) || c.z != Real(0) || c.w != Real(0);
   return m;
 }
 
@@ -175,36 +186,45 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
   double fx = 0, fy = 0, fz = 0;
   std::uint8_t kind = kWall;
   std::int32_t body = -1;
+  Real4<Real> xi{};
   if (i < p.n) {
     const std::uint32_t tag = p.tag[i];
     kind = tag_kind(tag);
     body = tag_body(tag);
+    xi = p.position_mass[i];
     if (kind != kWall || walls) {
-      const MomentumPoint<Real> pi = load_point(p, i, constrained_modulus);
+      bool tensile_i = false;
+      const MomentumPoint<Real> pi = load_point(p, i, xi, constrained_modulus, tensile_i);
       const Real support2 = kernel.support_radius() * kernel.support_radius();
       Vec3<Real> acc{};
       Real v_sum = 0, as_sum = 0;
       for_each_candidate(cells, i, [&](std::uint32_t j) {
-        const Real4<Real> pj = p.position_mass[j];
-        const Vec3<Real> x_ij{pi.position.x - pj.x, pi.position.y - pj.y, pi.position.z - pj.z};
+        const Real4<Real> xj = p.position_mass[j];
+        const Vec3<Real> x_ij{xi.x - xj.x, xi.y - xj.y, xi.z - xj.z};
         const Real r2 = norm2(x_ij);
         if (r2 >= support2 || j == i || r2 == Real(0)) return;
-        const std::uint32_t tag_j = __ldg(p.tag + j);
-        const std::uint8_t kind_j = tag_kind(tag_j);
-        // Internal forces of a rigid body cancel; wall-wall pairs move nothing.
-        if (kind == kBody && kind_j == kBody && tag_body(tag_j) == body) return;
-        if (kind == kWall && kind_j == kWall) return;
+        if (kind != kSoil) {
+          // Internal forces of a rigid body cancel; wall-wall pairs move nothing.
+          const std::uint32_t tag_j = p.tag[j];
+          const std::uint8_t kind_j = tag_kind(tag_j);
+          if (kind == kBody && kind_j == kBody && tag_body(tag_j) == body) return;
+          if (kind == kWall && kind_j == kWall) return;
+        }
+        bool tensile_j = false;
+        const MomentumPoint<Real> pj = load_point(p, j, xj, constrained_modulus, tensile_j);
         const Real r = math::sqrt(r2);
         const Vec3<Real> grad_w = kernel.gradient_factor(r) * x_ij;
-        const MomentumPair<Real> pair =
-            momentum_pair(pi, load_point(p, j, constrained_modulus), pj.w, kernel.value(r), grad_w, prm);
+        // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
+        const Real w = tensile_i || tensile_j ? kernel.value(r) : Real(0);
+        const MomentumPair<Real> pair = momentum_pair(pi, pj, xj.w, w, grad_w, prm);
         acc += pair.acceleration;
         v_sum += pair.viscous_power;
         as_sum += pair.artificial_stress_power;
       });
       if (kind == kSoil) acc.z -= gravity;
-      p.ax[i] = acc.x; p.ay[i] = acc.y; p.az[i] = acc.z;
-      const double m = static_cast<double>(p.mass[i]);
+      const Real eps_p = p.acceleration_strain[i].w;
+      p.acceleration_strain[i] = {acc.x, acc.y, acc.z, eps_p};
+      const double m = static_cast<double>(xi.w);
       viscous = m * static_cast<double>(v_sum);
       as_power = m * static_cast<double>(as_sum);
       fx = m * static_cast<double>(acc.x);
@@ -217,7 +237,8 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
         atomic_max_nonneg_float(&scalars->max_accel2_bits, static_cast<float>(norm2(acc)));
       }
     } else {
-      p.ax[i] = p.ay[i] = p.az[i] = Real(0);
+      const Real eps_p = p.acceleration_strain[i].w;
+      p.acceleration_strain[i] = {Real(0), Real(0), Real(0), eps_p};
     }
   }
   block_add<kBlock>(viscous, &scalars->viscous_power);
@@ -239,9 +260,9 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
       if (!__any_sync(lanes, mine)) continue;
       double s[6] = {0, 0, 0, 0, 0, 0};
       if (mine) {
-        const Vec3<double> r{static_cast<double>(p.x[i] - poses[b].position.x),
-                             static_cast<double>(p.y[i] - poses[b].position.y),
-                             static_cast<double>(p.z[i] - poses[b].position.z)};
+        const Vec3<double> r{static_cast<double>(xi.x - poses[b].position.x),
+                             static_cast<double>(xi.y - poses[b].position.y),
+                             static_cast<double>(xi.z - poses[b].position.z)};
         const Vec3<double> f{fx, fy, fz};
         const Vec3<double> t = cross(r, f);
         s[0] = fx; s[1] = fy; s[2] = fz; s[3] = t.x; s[4] = t.y; s[5] = t.z;
@@ -259,13 +280,14 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
 
 /// Cell key of each particle's current position in the grid.
 template <class Real>
-__global__ void cell_key_kernel(const Real* x, const Real* y, const Real* z, std::uint32_t n, Real ox, Real oy, Real oz,
-                                Real inv_cell, int dx, int dy, int dz, std::uint32_t* keys, std::uint32_t* values) {
+__global__ void cell_key_kernel(const Real4<Real>* x, std::uint32_t n, Real ox, Real oy, Real oz, Real inv_cell,
+                                int dx, int dy, int dz, std::uint32_t* keys, std::uint32_t* values) {
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
-  const int cx = min(max(static_cast<int>((x[i] - ox) * inv_cell), 0), dx - 1);
-  const int cy = min(max(static_cast<int>((y[i] - oy) * inv_cell), 0), dy - 1);
-  const int cz = min(max(static_cast<int>((z[i] - oz) * inv_cell), 0), dz - 1);
+  const Real4<Real> q = x[i];
+  const int cx = min(max(static_cast<int>((q.x - ox) * inv_cell), 0), dx - 1);
+  const int cy = min(max(static_cast<int>((q.y - oy) * inv_cell), 0), dy - 1);
+  const int cz = min(max(static_cast<int>((q.z - oz) * inv_cell), 0), dz - 1);
   keys[i] = static_cast<std::uint32_t>((cz * dy + cy) * dx + cx);
   values[i] = i;
 }
@@ -278,13 +300,6 @@ __global__ void cell_begin_kernel(const std::uint32_t* sorted_keys, std::uint32_
   const std::uint32_t lo = i == 0 ? 0 : sorted_keys[i - 1] + 1;
   const std::uint32_t hi = i == n ? cells : sorted_keys[i];
   for (std::uint32_t c = lo; c <= hi && c <= cells; ++c) cell_begin[c] = i;
-}
-
-/// position_mass = (x, y, z, m) for every particle.
-template <class Real>
-__global__ void pack_position_mass_kernel(ParticleView<Real> p) {
-  const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-  if (i < p.n) p.position_mass[i] = {p.x[i], p.y[i], p.z[i], p.mass[i]};
 }
 
 template <class T>
@@ -310,10 +325,11 @@ __host__ __device__ inline float ordered_to_float(int i) {
 }
 
 template <class Real>
-__global__ void bounding_box_kernel(const Real* x, const Real* y, const Real* z, std::uint32_t n, int* box) {
+__global__ void bounding_box_kernel(const Real4<Real>* x, std::uint32_t n, int* box) {
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
-  const float c[3] = {static_cast<float>(x[i]), static_cast<float>(y[i]), static_cast<float>(z[i])};
+  const Real4<Real> q = x[i];
+  const float c[3] = {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z)};
   for (int a = 0; a < 3; ++a) {
     atomicMin(box + a, float_to_ordered(c[a]));
     atomicMax(box + 3 + a, float_to_ordered(c[a]));
@@ -329,15 +345,16 @@ __global__ void __launch_bounds__(kBlock) energy_kernel(ParticleView<Real> p, Dr
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double ke = 0, pe = 0, el = 0, px = 0, py = 0, pz = 0;
   if (i < p.n) {
-    const Sym3<Real> s{p.sxx[i], p.syy[i], p.szz[i], p.sxy[i], p.syz[i], p.sxz[i]};
-    const double m = static_cast<double>(p.mass[i]);
-    el = m / static_cast<double>(p.density[i]) * static_cast<double>(elastic_energy_density(s, material));
+    const Sym3<Real> s = stress_of<Real>(p.stress_a[i], p.stress_b[i]);
+    const Real4<Real> x = p.position_mass[i], v = p.velocity_density[i];
+    const double m = static_cast<double>(x.w);
+    el = m / static_cast<double>(v.w) * static_cast<double>(elastic_energy_density(s, material));
     if (tag_kind(p.tag[i]) == kSoil) {
-      const double vx = p.vx[i], vy = p.vy[i], vz = p.vz[i];
+      const double vx = v.x, vy = v.y, vz = v.z;
       const double v2 = vx * vx + vy * vy + vz * vz;
       if (!isfinite(v2) || !isfinite(static_cast<double>(s.zz))) atomicAdd(&sums->non_finite, 1);
       ke = 0.5 * m * v2;
-      pe = m * static_cast<double>(gravity) * static_cast<double>(p.z[i]);
+      pe = m * static_cast<double>(gravity) * static_cast<double>(x.z);
       px = m * vx; py = m * vy; pz = m * vz;
       atomic_max_nonneg_float(&sums->max_speed2_bits, static_cast<float>(v2));
     }
