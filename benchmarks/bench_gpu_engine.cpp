@@ -61,6 +61,48 @@ void BM_GpuStepFootpadSmall(benchmark::State& state) {
 }
 BENCHMARK(BM_GpuStepFootpadSmall)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
+/// Per-phase device times (CUDA events) on the paper-size footpad, with the achieved rates
+/// against the H100's measured ceilings (SPEC.md 5: 2.8 TB/s, 49 TFLOP/s fp32 FMA). Bytes
+/// and flops per particle are the counting model of solver/PERFORMANCE.md (own state read
+/// and written once per kernel; flops of the candidate scan, pair terms and pointwise
+/// update), not hardware counters.
+void BM_GpuPhasesPaperSize(benchmark::State& state) {
+  std::string why;
+  if (!sph::solver::gpu_usable(&why)) {
+    state.SkipWithError(("no usable GPU: " + why).c_str());
+    return;
+  }
+  const sph::Scene scene = footpad_scene(0.002, 0.6, 0.6, 0.35);
+  sph::solver::GpuEngineOptions options;
+  options.profile_phases = true;
+  auto engine = sph::solver::make_gpu_engine(scene, sph::generate_particles(scene), options);
+  engine->release_bodies();
+  for (int s = 0; s < 10; ++s) engine->step();
+  engine->reset_phase_times();
+  for (auto _ : state) engine->step();
+  const sph::solver::GpuPhaseTimes t = engine->phase_times();
+  const double n = static_cast<double>(engine->particle_count());
+  const double steps = static_cast<double>(t.steps);
+  constexpr double kBytesIntegration = 240, kBytesPassA = 130, kBytesPassB = 110, kBytesSort = 310;
+  constexpr double kFlopsPassA = 17.8e3, kFlopsPassB = 30e3;
+  constexpr double kBandwidth = 2.8e12, kFlopRate = 49e12;
+  auto per_step = [&](double ms) { return ms / steps; };
+  state.counters["sort_ms_per_step"] = per_step(t.sort_ms);
+  state.counters["sorts_per_step"] = static_cast<double>(t.sorts) / steps;
+  state.counters["integration_ms"] = per_step(t.integration_ms);
+  state.counters["passA_strain_stress_ms"] = per_step(t.strain_rate_and_stress_ms);
+  state.counters["passB_force_body_ms"] = per_step(t.force_and_body_ms);
+  const double sort_per_sort = t.sorts > 0 ? t.sort_ms / static_cast<double>(t.sorts) : 0;
+  state.counters["sort_bw_frac"] = sort_per_sort > 0 ? n * kBytesSort / (sort_per_sort * 1e-3) / kBandwidth : 0;
+  state.counters["integration_bw_frac"] = n * kBytesIntegration / (per_step(t.integration_ms) * 1e-3) / kBandwidth;
+  state.counters["passA_flop_frac"] = n * kFlopsPassA / (per_step(t.strain_rate_and_stress_ms) * 1e-3) / kFlopRate;
+  state.counters["passB_flop_frac"] = n * kFlopsPassB / (per_step(t.force_and_body_ms) * 1e-3) / kFlopRate;
+  state.counters["passA_bw_frac"] = n * kBytesPassA / (per_step(t.strain_rate_and_stress_ms) * 1e-3) / kBandwidth;
+  state.counters["passB_bw_frac"] = n * kBytesPassB / (per_step(t.force_and_body_ms) * 1e-3) / kBandwidth;
+  state.SetLabel(sph::solver::gpu_description() + " | " + engine->precision() + " commit " + SPH_GIT_COMMIT);
+}
+BENCHMARK(BM_GpuPhasesPaperSize)->Unit(benchmark::kMillisecond)->Iterations(30)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -47,8 +47,51 @@ struct HostBody {
   BodyGeometry geometry;
 };
 
+/// Start/stop CUDA events of one phase; accumulates elapsed device time at each step's end.
+class PhaseTimer {
+ public:
+  PhaseTimer() = default;
+  ~PhaseTimer() {
+    for (cudaEvent_t e : events_) cudaEventDestroy(e);
+  }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+  void enable() {
+    enabled_ = true;
+  }
+  void start() { record(); }
+  void stop() { record(); }
+  /// Adds the time between each start/stop pair recorded since the last collect (synchronises).
+  double collect() {
+    double total = 0;
+    if (used_ == 0) return 0;
+    SPH_CUDA_CHECK(cudaEventSynchronize(events_[used_ - 1]));
+    for (std::size_t k = 0; k + 1 < used_; k += 2) {
+      float ms = 0;
+      SPH_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[k], events_[k + 1]));
+      total += ms;
+    }
+    used_ = 0;
+    return total;
+  }
+
+ private:
+  void record() {
+    if (!enabled_) return;
+    if (used_ == events_.size()) {
+      cudaEvent_t e;
+      SPH_CUDA_CHECK(cudaEventCreate(&e));
+      events_.push_back(e);
+    }
+    SPH_CUDA_CHECK(cudaEventRecord(events_[used_++]));
+  }
+  bool enabled_ = false;
+  std::vector<cudaEvent_t> events_;
+  std::size_t used_ = 0;
+};
+
 template <class Real>
-class GpuEngineT final : public Engine {
+class GpuEngineT final : public GpuEngine {
  public:
   GpuEngineT(const Scene& scene, const ParticleSet& particles, const GpuEngineOptions& options);
   ~GpuEngineT() override = default;
@@ -65,6 +108,8 @@ class GpuEngineT final : public Engine {
   std::string name() const override { return "gpu"; }
   std::string precision() const override { return sizeof(Real) == 4 ? "float32" : "float64"; }
   std::string device_description() const override { return gpu_description(options_.device); }
+  GpuPhaseTimes phase_times() const override { return phases_; }
+  void reset_phase_times() override { phases_ = {}; }
 
  private:
   ParticleView<Real> view() const;
@@ -110,6 +155,8 @@ class GpuEngineT final : public Engine {
   EnergyBudget accumulated_;
   double viscous_power_ = 0, as_power_ = 0, soil_mass_ = 0;
   Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
+  PhaseTimer sort_timer_, integration_timer_, pass_a_timer_, pass_b_timer_;
+  GpuPhaseTimes phases_;
 };
 
 template <class Real>
@@ -139,6 +186,8 @@ template <class Real>
 GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const GpuEngineOptions& options)
     : scene_(scene), options_(options), n_(ps.size()) {
   SPH_CUDA_CHECK(cudaSetDevice(options_.device));
+  if (options_.profile_phases)
+    for (PhaseTimer* t : {&sort_timer_, &integration_timer_, &pass_a_timer_, &pass_b_timer_}) t->enable();
   if (scene_.bodies.size() > static_cast<std::size_t>(kMaxBodies))
     throw std::runtime_error("GPU engine: at most 16 bodies");
   const DruckerPragerMaterial<double> m = derived_material(scene_);
@@ -284,6 +333,8 @@ void GpuEngineT<Real>::upload_poses() {
 
 template <class Real>
 void GpuEngineT<Real>::sort_particles() {
+  sort_timer_.start();
+  ++phases_.sorts;
   const int big = 0x7FFFFFFF;
   const int init[6] = {big, big, big, -big, -big, -big};
   SPH_CUDA_CHECK(cudaMemcpy(box_.get(), init, sizeof init, cudaMemcpyHostToDevice));
@@ -331,12 +382,14 @@ void GpuEngineT<Real>::sort_particles() {
   cell_begin_kernel<<<blocks_for(n_ + 1, 256), 256>>>(keys_[sorted_key_buffer_].get(), static_cast<std::uint32_t>(n_),
                                                       static_cast<std::uint32_t>(cells), cell_begin_.get());
   SPH_CUDA_CHECK_LAUNCH("cell_begin_kernel");
+  sort_timer_.stop();
   displacement_bound_ = 0;
 }
 
 template <class Real>
 void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
+  pass_b_timer_.start();
   with_device_kernel([&](auto kernel) {
     MomentumParameters<Real> prm{};
     prm.smoothing_length = static_cast<Real>(h_);
@@ -351,6 +404,7 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
         scalars_.get());
   });
   SPH_CUDA_CHECK_LAUNCH("momentum_kernel");
+  pass_b_timer_.stop();
   SPH_CUDA_CHECK(cudaMemcpy(&last_, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     bodies_[b].force = {last_.body[b][0], last_.body[b][1], last_.body[b][2]};
@@ -395,33 +449,41 @@ void GpuEngineT<Real>::step() {
   gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
   upload_poses();
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
+  integration_timer_.start();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, half, damping, false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel");
+  integration_timer_.stop();
+  pass_a_timer_.start();
   with_device_kernel([&](auto kernel) {
     velocity_gradient_kernel<Real, decltype(kernel), kBlock><<<blocks_for(n_), kBlock>>>(
         view(), cell_view(), kernel, material_, static_cast<Real>(dt),
         static_cast<Real>(scene_.numerics.artificial_stress_epsilon), scalars_.get());
   });
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel");
+  pass_a_timer_.stop();
   StepScalars first{};
   SPH_CUDA_CHECK(cudaMemcpy(&first, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   accumulated_.plastic_dissipated += first.plastic_work;
   accumulated_.damping_removed += first.damping_removed;
   for (HostBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
   upload_poses();
+  integration_timer_.start();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), half, Real(1), true, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (drift)");
+  integration_timer_.stop();
   pass_momentum(half);
   for (HostBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, 0.5 * dt);
   wall_impulse_ += 0.5 * dt * wall_force_;
   gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
   upload_poses();
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
+  integration_timer_.start();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, Real(0), damping, false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (kick)");
+  integration_timer_.stop();
   StepScalars last_kick{};
   SPH_CUDA_CHECK(cudaMemcpy(&last_kick, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   accumulated_.damping_removed += last_kick.damping_removed;
@@ -429,6 +491,11 @@ void GpuEngineT<Real>::step() {
   accumulated_.artificial_stress_work += 0.5 * dt * (as_start + as_power_);
   time_ += dt;
   ++step_;
+  ++phases_.steps;
+  phases_.sort_ms += sort_timer_.collect();
+  phases_.integration_ms += integration_timer_.collect();
+  phases_.strain_rate_and_stress_ms += pass_a_timer_.collect();
+  phases_.force_and_body_ms += pass_b_timer_.collect();
   for (const HostBody& b : bodies_)
     if (!std::isfinite(b.state.position.z) || norm(b.state.velocity) > 1e3 * c0_) {
       std::ostringstream s;
@@ -588,8 +655,8 @@ double gpu_bytes_per_particle(GpuPrecision precision) {
   return 29.0 * real + 2 * 4.0 + 4 * 4.0 + 4.0 + 4.0;
 }
 
-std::unique_ptr<Engine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
-                                        const GpuEngineOptions& options) {
+std::unique_ptr<GpuEngine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
+                                           const GpuEngineOptions& options) {
   if (options.precision == GpuPrecision::float64)
     return std::make_unique<GpuEngineT<double>>(scene, particles, options);
   return std::make_unique<GpuEngineT<float>>(scene, particles, options);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
@@ -33,6 +34,7 @@ TEST(Conservation, MomentumOfSoilBodyAndWallsInAnImpact) {
   // Scale: the impulses exchanged (force scale x time); round-off accumulates over ~1e5
   // pair terms a step for 150 steps.
   const double scale = force_scale * d.time_s + sph::norm(d0.momentum);
+  RecordProperty("momentum_residual_relative", std::to_string(sph::norm(residual) / scale));
   EXPECT_LT(sph::norm(residual) / scale, sph::test::kMomentumRoundOff)
       << "residual " << residual.x << " " << residual.y << " " << residual.z;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <unordered_map>
 
@@ -100,6 +101,10 @@ TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
   gpu->copy_particles(pg);
   const Fields a = fields_by_id(pg, initial), b = fields_by_id(pc, initial);
   const double bound = sph::test::gpu_field_tolerance(steps);
+  std::printf("relative L2 after %d steps: displacement %.3g, velocity %.3g, stress %.3g (bound %.3g)\n", steps,
+              sph::verification::relative_l2(a.displacement, b.displacement),
+              sph::verification::relative_l2(a.velocity, b.velocity),
+              sph::verification::relative_l2(a.stress, b.stress), bound);
   EXPECT_TRUE(sph::test::relative_l2_within(a.displacement, b.displacement, bound)) << "displacement";
   EXPECT_TRUE(sph::test::relative_l2_within(a.velocity, b.velocity, bound)) << "velocity";
   EXPECT_TRUE(sph::test::relative_l2_within(a.stress, b.stress, bound)) << "stress";
@@ -125,6 +130,8 @@ TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
     }
   }
   ASSERT_GT(peak_force[1], 10.0);
+  std::printf("peak axial force: gpu %.6g N, cpu %.6g N; max penetration: gpu %.6g m, cpu %.6g m\n", peak_force[1],
+              peak_force[0], max_depth[1], max_depth[0]);
   EXPECT_TRUE(sph::test::relative_close(peak_force[1], peak_force[0], sph::test::kGpuHeadline)) << "peak axial force";
   EXPECT_TRUE(sph::test::relative_close(max_depth[1], max_depth[0], sph::test::kGpuHeadline)) << "max penetration";
 }
@@ -147,6 +154,7 @@ TEST(GpuVsCpu, MomentumIsConservedOnTheGpu) {
   ASSERT_GT(force_scale, 1.0);
   const sph::Vec3<double> residual = d.momentum - d0.momentum - d.gravity_impulse - d.wall_impulse;
   const double scale = force_scale * d.time_s + sph::norm(d0.momentum);
+  std::printf("momentum residual / impulse scale: %.3g\n", sph::norm(residual) / scale);
   EXPECT_LT(sph::norm(residual) / scale, sph::test::kMomentumRoundOffFloat)
       << "residual " << residual.x << " " << residual.y << " " << residual.z;
 }

@@ -2,6 +2,7 @@
 // The CUDA engine (float32 by default, float64 for checks). This header is plain C++: the
 // app and tests use it without CUDA. Availability is decided at run time: any CUDA error
 // while probing (no driver, no device) counts as "no usable GPU".
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,25 @@ struct GpuEngineOptions {
   int device = 0;
   double skin_ratio = 0.2;            ///< cell-list skin in dp: re-sort when a particle moved > skin/2
   bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
+  bool profile_phases = false;        ///< time each phase with CUDA events (benchmarks)
+};
+
+/// Device time of each phase of the steps taken since the last reset (milliseconds), from CUDA
+/// events. Fused phases are reported together: the stress update runs inside pass A (the
+/// strain-rate and density pass) and the body reduction inside pass B (the force pass).
+struct GpuPhaseTimes {
+  double sort_ms = 0;              ///< neighbour search: bounding box, cell keys, radix sort, reorder, cell table
+  double integration_ms = 0;       ///< the three kick/drift kernels
+  double strain_rate_and_stress_ms = 0;  ///< pass A: velocity gradient, density, Drucker-Prager update, R
+  double force_and_body_ms = 0;    ///< pass B: momentum, body force and torque, step maxima
+  std::int64_t steps = 0, sorts = 0;
+};
+
+/// The GPU engine's interface: an Engine plus its phase timings.
+class GpuEngine : public Engine {
+ public:
+  virtual GpuPhaseTimes phase_times() const = 0;
+  virtual void reset_phase_times() = 0;
 };
 
 /// True if this build has the CUDA engine.
@@ -33,7 +53,7 @@ double gpu_bytes_per_particle(GpuPrecision precision);
 
 /// Creates the engine; throws std::runtime_error naming what failed (out of memory: the
 /// particle count and bytes per particle).
-std::unique_ptr<Engine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
-                                        const GpuEngineOptions& options = {});
+std::unique_ptr<GpuEngine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
+                                           const GpuEngineOptions& options = {});
 
 }  // namespace sph::solver
