@@ -54,36 +54,10 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
   for (std::size_t i = 0; i < n; ++i)
     if (is_kind(p_.kind[i], ParticleKind::soil)) soil_mass_ += p_.mass[i];
 
-  // Bodies: mass properties from the geometry, centre of mass from the placement.
-  const double z_surface = std::floor(scene_.domain.bed_size_m[2] / dp_ + 0.5) * dp_;
+  const double z_surface = bed_surface_z(scene_);
   for (const BodyParams& b : scene_.bodies) {
-    const BodyGeometry geom = BodyGeometry::from(b);
-    const MassProperties mp = mass_properties(geom, b.mass_kg);
-    CpuBody body{};
-    body.state.mass = b.mass_kg;
-    body.state.inertia_body = mp.principal_inertia;
-    body.com_body_frame = mp.centre_of_mass;
-    body.state.position = Vec3<double>{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m} +
-                          mp.centre_of_mass;
-    body.initial_velocity = {b.velocity_m_s[0], b.velocity_m_s[1], b.velocity_m_s[2]};
-    body.initial_angular_velocity = {b.angular_velocity_rad_s[0], b.angular_velocity_rad_s[1],
-                                     b.angular_velocity_rad_s[2]};
-    body.scene_motion = b.motion;
-    body.state.motion = b.motion;
-    body.state.velocity = body.initial_velocity;
-    body.state.angular_velocity = body.initial_angular_velocity;
-    if (b.motion == BodyMotion::vertical) {
-      body.state.velocity.x = body.state.velocity.y = 0;
-      body.state.angular_velocity = {};
-    }
-    if (b.motion == BodyMotion::fixed) {
-      body.state.velocity = {};
-      body.state.angular_velocity = {};
-    }
-    body.geometry_radius = geom.radius;
-    body.geometry_height = geom.height;
-    body.shape = b.shape;
-    bodies_.push_back(body);
+    bodies_.push_back(make_host_rigid_body(b, z_surface));
+    release(bodies_.back());  // the scene's velocity unless the driver holds it for settling
   }
   update_body_particles();
   rebuild_neighbours();
@@ -106,19 +80,12 @@ std::string CpuEngine::device_description() const {
 }
 
 void CpuEngine::release_bodies() {
-  for (CpuBody& b : bodies_) {
-    b.state.motion = b.scene_motion;
-    b.state.velocity = b.initial_velocity;
-    b.state.angular_velocity = b.initial_angular_velocity;
-    if (b.scene_motion == BodyMotion::vertical) {
-      b.state.velocity.x = b.state.velocity.y = 0;
-      b.state.angular_velocity = {};
-    }
-    if (b.scene_motion == BodyMotion::fixed) {
-      b.state.velocity = {};
-      b.state.angular_velocity = {};
-    }
-  }
+  for (HostRigidBody& b : bodies_) release(b);
+  update_body_particles();
+}
+
+void CpuEngine::hold_bodies() {
+  for (HostRigidBody& b : bodies_) hold(b);
   update_body_particles();
 }
 
@@ -134,7 +101,7 @@ void CpuEngine::compute_time_step() {
       amax2 = std::max(amax2, ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
   }
   const double g = scene_.numerics.gravity_m_s2;
-  for (const CpuBody& b : bodies_) {
+  for (const HostRigidBody& b : bodies_) {
     const Vec3<double> a = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
     amax2 = std::max(amax2, norm2(a));
   }
@@ -161,11 +128,11 @@ void CpuEngine::kick(double half_dt) {
   }
   accumulated_.damping_removed += removed;
   const Vec3<double> gravity{0.0, 0.0, -scene_.numerics.gravity_m_s2};
-  for (CpuBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, half_dt);
+  for (HostRigidBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, half_dt);
   // Impulses for the momentum check: same half-step weights as the velocities.
   wall_impulse_ += half_dt * wall_force_;
   double body_mass = 0;
-  for (const CpuBody& b : bodies_)
+  for (const HostRigidBody& b : bodies_)
     if (b.state.motion != BodyMotion::fixed) body_mass += b.state.mass;
   gravity_impulse_ += half_dt * (soil_mass_ + body_mass) * gravity;
   update_body_particles();
@@ -180,7 +147,7 @@ void CpuEngine::drift(double dt) {
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
   }
-  for (CpuBody& b : bodies_) sph::drift(b.state, dt);
+  for (HostRigidBody& b : bodies_) sph::drift(b.state, dt);
   update_body_particles();
 }
 
@@ -290,7 +257,7 @@ void CpuEngine::step() {
   time_ += dt;
   ++step_;
   const double vmax_allowed = 1e3 * p_wave_speed(material_, scene_.material.density_kg_m3);
-  for (const CpuBody& b : bodies_)
+  for (const HostRigidBody& b : bodies_)
     if (!std::isfinite(b.state.position.z) || norm(b.state.velocity) > vmax_allowed) {
       std::ostringstream s;
       s << "the simulation became unstable at step " << step_ << " (t = " << time_
@@ -335,11 +302,8 @@ StepDiagnostics CpuEngine::diagnostics() {
   d.energy.elastic = el;
   d.momentum = {px, py, pz};
   d.bodies = body_diagnostics();
-  for (const CpuBody& b : bodies_) {
-    const Vec3<double> w_b = rotate_inverse(b.state.orientation, b.state.angular_velocity);
-    d.energy.kinetic_bodies += 0.5 * b.state.mass * norm2(b.state.velocity) +
-                               0.5 * (b.state.inertia_body.x * w_b.x * w_b.x + b.state.inertia_body.y * w_b.y * w_b.y +
-                                      b.state.inertia_body.z * w_b.z * w_b.z);
+  for (const HostRigidBody& b : bodies_) {
+    d.energy.kinetic_bodies += kinetic_energy(b);
     d.energy.gravitational += b.state.mass * g * b.state.position.z;
     d.momentum += b.state.mass * b.state.velocity;
     vmax2 = std::max(vmax2, norm2(b.state.velocity));
@@ -351,24 +315,8 @@ StepDiagnostics CpuEngine::diagnostics() {
 }
 
 std::vector<BodyDiagnostics> CpuEngine::body_diagnostics() {
-  const double g = scene_.numerics.gravity_m_s2;
   std::vector<BodyDiagnostics> out;
-  for (const CpuBody& b : bodies_) {
-    BodyDiagnostics bd;
-    bd.position = b.state.position;
-    bd.velocity = b.state.velocity;
-    bd.angular_velocity = b.state.angular_velocity;
-    bd.orientation = b.state.orientation;
-    bd.force = b.force;
-    bd.torque = b.torque;
-    Vec3<double> acc = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
-    if (b.state.motion == BodyMotion::fixed) acc = {};
-    if (b.state.motion == BodyMotion::vertical) acc.x = acc.y = 0;
-    bd.acceleration = acc;
-    bd.lowest_point_z = lowest_point_z(BodyGeometry{b.shape, b.geometry_radius, b.geometry_height},
-                                       b.state.position, b.state.orientation, b.com_body_frame);
-    out.push_back(bd);
-  }
+  for (const HostRigidBody& b : bodies_) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
   return out;
 }
 

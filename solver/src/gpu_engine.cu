@@ -21,7 +21,7 @@
 #include "device_buffer.cuh"
 #include "device_views.cuh"
 #include "gpu_kernels.cuh"
-#include "sph/bodies/body_geometry.hpp"
+#include "sph/bodies/host_rigid_body.hpp"
 #include "sph/solver/gpu_engine.hpp"
 
 namespace sph::solver {
@@ -39,13 +39,6 @@ inline float bits_to_float(unsigned int b) {
   std::memcpy(&f, &b, sizeof f);
   return f;
 }
-
-struct HostBody {
-  RigidBodyState<double> state;
-  BodyMotion scene_motion;
-  Vec3<double> initial_velocity, initial_angular_velocity, com_body_frame, force, torque;
-  BodyGeometry geometry;
-};
 
 /// Start/stop CUDA events of one phase; accumulates elapsed device time at each step's end.
 class PhaseTimer {
@@ -101,6 +94,7 @@ class GpuEngineT final : public GpuEngine {
   std::vector<BodyDiagnostics> body_diagnostics() override;
   void copy_particles(ParticleSet& out) override;
   void release_bodies() override;
+  void hold_bodies() override;
   void set_settling(bool on) override { settling_ = on; }
   double time() const override { return time_; }
   std::int64_t step_count() const override { return step_; }
@@ -140,7 +134,7 @@ class GpuEngineT final : public GpuEngine {
   int sorted_key_buffer_ = 0;
   double displacement_bound_ = 1e300;  // forces a sort before the first pass
   // Bodies.
-  std::vector<HostBody> bodies_;
+  std::vector<HostRigidBody> bodies_;
   DeviceBuffer<BodyPose<Real>> poses_;
   DeviceBuffer<Real> body_offsets_;
   std::uint32_t first_body_id_ = 0;
@@ -264,22 +258,8 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
       << " bytes each on the device: increase numerics.particle_spacing_m or reduce domain.bed_size_m";
     throw std::runtime_error(s.str());
   }
-  const double z_surface = std::floor(scene_.domain.bed_size_m[2] / dp_ + 0.5) * dp_;
-  for (const BodyParams& b : scene_.bodies) {
-    HostBody body{};
-    body.geometry = BodyGeometry::from(b);
-    const MassProperties mp = mass_properties(body.geometry, b.mass_kg);
-    body.state.mass = b.mass_kg;
-    body.state.inertia_body = mp.principal_inertia;
-    body.com_body_frame = mp.centre_of_mass;
-    body.state.position = Vec3<double>{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m} +
-                          mp.centre_of_mass;
-    body.initial_velocity = {b.velocity_m_s[0], b.velocity_m_s[1], b.velocity_m_s[2]};
-    body.initial_angular_velocity = {b.angular_velocity_rad_s[0], b.angular_velocity_rad_s[1], b.angular_velocity_rad_s[2]};
-    body.scene_motion = b.motion;
-    body.state.motion = b.motion;
-    bodies_.push_back(body);
-  }
+  const double z_surface = bed_surface_z(scene_);
+  for (const BodyParams& b : scene_.bodies) bodies_.push_back(make_host_rigid_body(b, z_surface));
   release_bodies();  // sets velocities per motion and uploads poses
   // Initial R from the initial stress and a^0 from a first momentum pass.
   sort_particles();
@@ -296,19 +276,7 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
 
 template <class Real>
 void GpuEngineT<Real>::release_bodies() {
-  for (HostBody& b : bodies_) {
-    b.state.motion = b.scene_motion;
-    b.state.velocity = b.initial_velocity;
-    b.state.angular_velocity = b.initial_angular_velocity;
-    if (b.scene_motion == BodyMotion::vertical) {
-      b.state.velocity.x = b.state.velocity.y = 0;
-      b.state.angular_velocity = {};
-    }
-    if (b.scene_motion == BodyMotion::fixed) {
-      b.state.velocity = {};
-      b.state.angular_velocity = {};
-    }
-  }
+  for (HostRigidBody& b : bodies_) release(b);
   upload_poses();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
@@ -316,10 +284,19 @@ void GpuEngineT<Real>::release_bodies() {
 }
 
 template <class Real>
+void GpuEngineT<Real>::hold_bodies() {
+  for (HostRigidBody& b : bodies_) hold(b);
+  upload_poses();
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), false, poses_.get(),
+                                                              body_offsets_.get(), first_body_id_, scalars_.get());
+  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (hold)");
+}
+
+template <class Real>
 void GpuEngineT<Real>::upload_poses() {
   if (bodies_.empty()) return;
   std::vector<BodyPose<Real>> poses;
-  for (const HostBody& b : bodies_) {
+  for (const HostRigidBody& b : bodies_) {
     const auto& s = b.state;
     BodyPose<Real> p;
     p.position = {Real(s.position.x), Real(s.position.y), Real(s.position.z)};
@@ -422,7 +399,7 @@ void GpuEngineT<Real>::step() {
   // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
   const double g = scene_.numerics.gravity_m_s2;
   double vmax = max_speed_, amax = max_accel_;
-  for (const HostBody& b : bodies_) {
+  for (const HostRigidBody& b : bodies_) {
     vmax = std::max(vmax, norm(b.state.velocity) + norm(b.state.angular_velocity) * 2.0 * b.geometry.height);
     amax = std::max(amax, norm((1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g}));
   }
@@ -441,7 +418,7 @@ void GpuEngineT<Real>::step() {
                                  : Real(1);
   wall_impulse_ += 0.5 * dt * wall_force_;
   double moving_body_mass = 0;
-  for (HostBody& b : bodies_) {
+  for (HostRigidBody& b : bodies_) {
     sph::kick(b.state, b.force, b.torque, gravity, 0.5 * dt);
     sph::drift(b.state, 0.5 * dt);
     if (b.state.motion != BodyMotion::fixed) moving_body_mass += b.state.mass;
@@ -466,7 +443,7 @@ void GpuEngineT<Real>::step() {
   SPH_CUDA_CHECK(cudaMemcpy(&first, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   accumulated_.plastic_dissipated += first.plastic_work;
   accumulated_.damping_removed += first.damping_removed;
-  for (HostBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
+  for (HostRigidBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
   upload_poses();
   integration_timer_.start();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), half, Real(1), true, poses_.get(),
@@ -474,7 +451,7 @@ void GpuEngineT<Real>::step() {
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (drift)");
   integration_timer_.stop();
   pass_momentum(half);
-  for (HostBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, 0.5 * dt);
+  for (HostRigidBody& b : bodies_) sph::kick(b.state, b.force, b.torque, gravity, 0.5 * dt);
   wall_impulse_ += 0.5 * dt * wall_force_;
   gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
   upload_poses();
@@ -496,7 +473,7 @@ void GpuEngineT<Real>::step() {
   phases_.integration_ms += integration_timer_.collect();
   phases_.strain_rate_and_stress_ms += pass_a_timer_.collect();
   phases_.force_and_body_ms += pass_b_timer_.collect();
-  for (const HostBody& b : bodies_)
+  for (const HostRigidBody& b : bodies_)
     if (!std::isfinite(b.state.position.z) || norm(b.state.velocity) > 1e3 * c0_) {
       std::ostringstream s;
       s << "the simulation became unstable at step " << step_ << " (t = " << time_
@@ -507,23 +484,8 @@ void GpuEngineT<Real>::step() {
 
 template <class Real>
 std::vector<BodyDiagnostics> GpuEngineT<Real>::body_diagnostics() {
-  const double g = scene_.numerics.gravity_m_s2;
   std::vector<BodyDiagnostics> out;
-  for (const HostBody& b : bodies_) {
-    BodyDiagnostics bd;
-    bd.position = b.state.position;
-    bd.velocity = b.state.velocity;
-    bd.angular_velocity = b.state.angular_velocity;
-    bd.orientation = b.state.orientation;
-    bd.force = b.force;
-    bd.torque = b.torque;
-    Vec3<double> acc = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
-    if (b.state.motion == BodyMotion::fixed) acc = {};
-    if (b.state.motion == BodyMotion::vertical) acc.x = acc.y = 0;
-    bd.acceleration = acc;
-    bd.lowest_point_z = lowest_point_z(b.geometry, b.state.position, b.state.orientation, b.com_body_frame);
-    out.push_back(bd);
-  }
+  for (const HostRigidBody& b : bodies_) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
   return out;
 }
 
@@ -554,11 +516,8 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
   double vmax2 = static_cast<double>(bits_to_float(s.max_speed2_bits));
   const double g = scene_.numerics.gravity_m_s2;
   d.bodies = body_diagnostics();
-  for (const HostBody& b : bodies_) {
-    const Vec3<double> w_b = rotate_inverse(b.state.orientation, b.state.angular_velocity);
-    d.energy.kinetic_bodies += 0.5 * b.state.mass * norm2(b.state.velocity) +
-                               0.5 * (b.state.inertia_body.x * w_b.x * w_b.x + b.state.inertia_body.y * w_b.y * w_b.y +
-                                      b.state.inertia_body.z * w_b.z * w_b.z);
+  for (const HostRigidBody& b : bodies_) {
+    d.energy.kinetic_bodies += kinetic_energy(b);
     d.energy.gravitational += b.state.mass * g * b.state.position.z;
     d.momentum += b.state.mass * b.state.velocity;
     vmax2 = std::max(vmax2, norm2(b.state.velocity));

@@ -51,3 +51,21 @@ TEST(Conservation, BodyForceEqualsMassTimesGMinusAcceleration) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Settling, HeldBodiesStayPutAndReleaseGivesTheSceneVelocity) {
+  sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::vertical, {0.0, 0.0, -3.0});
+  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene));
+  engine.hold_bodies();
+  engine.set_settling(true);
+  const double z0 = engine.body_diagnostics()[0].position.z;
+  for (int s = 0; s < 20; ++s) engine.step();
+  EXPECT_EQ(engine.body_diagnostics()[0].position.z, z0);
+  EXPECT_EQ(engine.body_diagnostics()[0].velocity.z, 0.0);
+  engine.set_settling(false);
+  engine.release_bodies();
+  EXPECT_EQ(engine.body_diagnostics()[0].velocity.z, -3.0);
+}
+
+}  // namespace

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "sph/bodies/host_rigid_body.hpp"
 #include "sph/io/run_directory.hpp"
 #include "sph/io/snapshot_writer.hpp"
 #include "sph/io/summary_writer.hpp"
@@ -75,11 +76,6 @@ std::vector<io::TimeSeriesColumn> timeseries_columns(const Scene& scene) {
   return c;
 }
 
-double surface_z(const Scene& scene) {
-  const double dp = scene.numerics.particle_spacing_m;
-  return std::floor(scene.domain.bed_size_m[2] / dp + 0.5) * dp;
-}
-
 }  // namespace
 
 void request_stop() { g_stop_requested = true; }
@@ -93,7 +89,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
   };
   const double settle = scene.initial_state.settling_duration_s;
   const double end_run_time = settle + scene.run.end_time_s;
-  const double z_surface = surface_z(scene);
+  const double z_surface = bed_surface_z(scene);
   try {
     io::write_text_file_atomically(directory.path_of("scene.resolved.yaml"), resolved_scene_yaml(scene));
     io::TimeSeriesWriter series(directory.path(), timeseries_columns(scene));
@@ -107,7 +103,10 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     std::vector<BodyExtremes> extremes(scene.bodies.size());
     bool released = settle <= 0.0;
     engine.set_settling(!released);
-    if (released) engine.release_bodies();
+    if (released)
+      engine.release_bodies();
+    else
+      engine.hold_bodies();
     const StepDiagnostics initial = engine.diagnostics();
     for (std::size_t b = 0; b < extremes.size(); ++b) extremes[b].initial_lowest_z = initial.bodies[b].lowest_point_z;
     const double e0 = initial.energy.total();

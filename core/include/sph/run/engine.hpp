@@ -66,6 +66,8 @@ class Engine {
   virtual void copy_particles(ParticleSet& out) = 0;
   /// Switches bodies from held (settling) to their scene motion with their initial velocity.
   virtual void release_bodies() = 0;
+  /// Holds every body in place at rest (during settling).
+  virtual void hold_bodies() = 0;
   /// Settling damping on/off (damping rate from the scene).
   virtual void set_settling(bool on) = 0;
 

@@ -20,6 +20,7 @@
 #include "sph/physics/material.hpp"
 #include "sph/physics/pair_terms.hpp"
 #include "sph/physics/rigid_body.hpp"
+#include "sph/bodies/host_rigid_body.hpp"
 #include "sph/reference/neighbour_list.hpp"
 #include "sph/run/engine.hpp"
 #include "sph/scene/scene.hpp"
@@ -48,17 +49,6 @@ struct MomentumRecord {
   bool tensile;  ///< R != 0 (some principal stress in tension)
 };
 
-/// Per-body state held by the engine.
-struct CpuBody {
-  RigidBodyState<double> state;
-  BodyMotion scene_motion;            ///< motion after release (state.motion is `fixed` while held)
-  Vec3<double> initial_velocity, initial_angular_velocity;
-  Vec3<double> com_body_frame;        ///< centre of mass in the geometry frame (lowest axis point origin)
-  Vec3<double> force, torque;         ///< from the last pass B
-  double geometry_radius, geometry_height;
-  BodyShape shape;
-};
-
 class CpuEngine final : public Engine {
  public:
   CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions options = {});
@@ -69,6 +59,7 @@ class CpuEngine final : public Engine {
   std::vector<BodyDiagnostics> body_diagnostics() override;
   void copy_particles(ParticleSet& out) override;
   void release_bodies() override;
+  void hold_bodies() override;
   void set_settling(bool on) override { settling_ = on; }
 
   double time() const override { return time_; }
@@ -82,7 +73,7 @@ class CpuEngine final : public Engine {
   static double bytes_per_particle(double smoothing_length_ratio, double skin_ratio = 0.3);
 
   const ParticleSet& particles() const { return p_; }
-  const std::vector<CpuBody>& bodies() const { return bodies_; }
+  const std::vector<HostRigidBody>& bodies() const { return bodies_; }
   std::size_t neighbour_list_builds() const { return list_builds_; }
   /// Forces every later neighbour search to use the O(N^2) oracle (tests).
   void use_brute_force_neighbours(bool on) { brute_force_ = on; }
@@ -101,7 +92,7 @@ class CpuEngine final : public Engine {
   Scene scene_;
   CpuEngineOptions options_;
   ParticleSet p_;
-  std::vector<CpuBody> bodies_;
+  std::vector<HostRigidBody> bodies_;
   DruckerPragerMaterial<double> material_;
   std::vector<double> ax_, ay_, az_;                  // a^n
   std::vector<double> rxx_, ryy_, rzz_, rxy_, ryz_, rxz_;  // artificial stress R

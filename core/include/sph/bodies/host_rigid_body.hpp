@@ -1,0 +1,42 @@
+#pragma once
+// A rigid body as both engines hold it on the host: its state (rigid_body.hpp), what the scene
+// says it does once released, its geometry, and the soil's last force and torque on it. The
+// engines integrate it with the shared kick/drift of rigid_body.hpp; this file only sets it up
+// and reads it out, so that the two engines cannot disagree on either.
+#include "sph/bodies/body_geometry.hpp"
+#include "sph/physics/rigid_body.hpp"
+#include "sph/run/engine.hpp"
+#include "sph/scene/scene.hpp"
+
+namespace sph {
+
+struct HostRigidBody {
+  RigidBodyState<double> state;
+  BodyMotion scene_motion = BodyMotion::vertical;   ///< motion after release
+  Vec3<double> initial_velocity, initial_angular_velocity;
+  Vec3<double> com_body_frame;   ///< centre of mass in the geometry frame (origin: lowest axis point)
+  Vec3<double> force, torque;    ///< of the soil (and walls) on the body, from the last force pass
+  BodyGeometry geometry;
+};
+
+/// The body at t = 0: lowest axis point initial_gap_m above the bed surface z_surface, at
+/// rest in its scene motion (release() gives it its velocity).
+HostRigidBody make_host_rigid_body(const BodyParams& params, double z_surface);
+
+/// Sets the scene motion and the initial velocities, with the motion's constraints applied
+/// (vertical: no horizontal velocity, no rotation; fixed: none at all).
+void release(HostRigidBody& body);
+
+/// Holds the body in place at rest (settling); release() lets it go.
+void hold(HostRigidBody& body);
+
+/// State, forces, acceleration (F/M + g, constrained) and lowest point.
+BodyDiagnostics diagnose(const HostRigidBody& body, double gravity);
+
+/// 1/2 M V^2 + 1/2 Omega . I Omega.
+double kinetic_energy(const HostRigidBody& body);
+
+/// z of the bed surface: the top of the soil lattice.
+double bed_surface_z(const Scene& scene);
+
+}  // namespace sph

@@ -1,0 +1,71 @@
+#include "sph/bodies/host_rigid_body.hpp"
+
+#include <cmath>
+
+namespace sph {
+
+HostRigidBody make_host_rigid_body(const BodyParams& b, double z_surface) {
+  HostRigidBody body;
+  body.geometry = BodyGeometry::from(b);
+  const MassProperties mp = mass_properties(body.geometry, b.mass_kg);
+  body.state.mass = b.mass_kg;
+  body.state.inertia_body = mp.principal_inertia;
+  body.com_body_frame = mp.centre_of_mass;
+  body.state.position = Vec3<double>{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m} +
+                        mp.centre_of_mass;
+  body.initial_velocity = {b.velocity_m_s[0], b.velocity_m_s[1], b.velocity_m_s[2]};
+  body.initial_angular_velocity = {b.angular_velocity_rad_s[0], b.angular_velocity_rad_s[1],
+                                   b.angular_velocity_rad_s[2]};
+  body.scene_motion = b.motion;
+  body.state.motion = b.motion;
+  return body;
+}
+
+void release(HostRigidBody& b) {
+  b.state.motion = b.scene_motion;
+  b.state.velocity = b.initial_velocity;
+  b.state.angular_velocity = b.initial_angular_velocity;
+  if (b.scene_motion == BodyMotion::vertical) {
+    b.state.velocity.x = b.state.velocity.y = 0;
+    b.state.angular_velocity = {};
+  }
+  if (b.scene_motion == BodyMotion::fixed) {
+    b.state.velocity = {};
+    b.state.angular_velocity = {};
+  }
+}
+
+void hold(HostRigidBody& b) {
+  b.state.motion = BodyMotion::fixed;
+  b.state.velocity = {};
+  b.state.angular_velocity = {};
+}
+
+BodyDiagnostics diagnose(const HostRigidBody& b, double gravity) {
+  BodyDiagnostics d;
+  d.position = b.state.position;
+  d.velocity = b.state.velocity;
+  d.angular_velocity = b.state.angular_velocity;
+  d.orientation = b.state.orientation;
+  d.force = b.force;
+  d.torque = b.torque;
+  Vec3<double> acc = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -gravity};
+  if (b.state.motion == BodyMotion::fixed) acc = {};
+  if (b.state.motion == BodyMotion::vertical) acc.x = acc.y = 0;
+  d.acceleration = acc;
+  d.lowest_point_z = lowest_point_z(b.geometry, b.state.position, b.state.orientation, b.com_body_frame);
+  return d;
+}
+
+double kinetic_energy(const HostRigidBody& b) {
+  const Vec3<double> w = rotate_inverse(b.state.orientation, b.state.angular_velocity);
+  const Vec3<double>& i = b.state.inertia_body;
+  return 0.5 * b.state.mass * norm2(b.state.velocity) + 0.5 * (i.x * w.x * w.x + i.y * w.y * w.y + i.z * w.z * w.z);
+}
+
+double bed_surface_z(const Scene& scene) {
+  const double dp = scene.numerics.particle_spacing_m;
+  return std::floor(scene.domain.bed_size_m[2] / dp + 0.5) * dp;
+}
+
+}  // namespace sph
