@@ -6,7 +6,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
-mode=${1:-full}
+mode=${1:-full}   # quick: skip the CPU-only unit tests
 export PATH=/usr/local/cuda/bin:$PATH
 log() { echo "== $*" | tee -a "$OUT/summary.txt"; }
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.mem --format=csv > "$OUT/gpu.txt" 2>&1
@@ -21,7 +21,9 @@ cmake --build build-gpu -j "$(nproc)" > "$OUT/build.log" 2>&1 || { log "build FA
 log "build: $(( $(date +%s) - t0 )) s"
 grep -E "registers|spill" "$OUT/build.log" | grep -E "momentum_kernel|velocity_gradient" -A1 | head -20 > "$OUT/ptxas.txt"
 (cd build-gpu && SPH_REQUIRE_GPU=1 ctest -L '^gpu$' --output-on-failure > "$OUT/ctest-gpu.log" 2>&1); log "gpu tests: $(grep -E 'tests passed|tests failed' "$OUT/ctest-gpu.log")"
-(cd build-gpu && ctest -L '^unit$' -j 8 > "$OUT/ctest-unit.log" 2>&1); log "unit tests: $(grep -E 'tests passed' "$OUT/ctest-unit.log")"
+if [[ "$mode" == full ]]; then
+  (cd build-gpu && ctest -L '^unit$' -j 8 > "$OUT/ctest-unit.log" 2>&1); log "unit tests: $(grep -E 'tests passed' "$OUT/ctest-unit.log")"
+fi
 rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny --engine gpu -q > "$OUT/run-tiny-gpu.log" 2>&1; log "tiny run (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-tiny-gpu.log")"
 rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"
 if command -v compute-sanitizer > /dev/null; then
