@@ -328,7 +328,7 @@ void GpuEngineT<Real>::sort_particles() {
     dims_[a] = std::max(1, static_cast<int>(std::floor((hi - lo[a]) / cell_size_)) + 1);
     cells *= static_cast<std::size_t>(dims_[a]);
   }
-  if (cells > (0xFFFFFFF0u >> kOctantBits) || !std::isfinite(lo[0] + lo[1] + lo[2]))
+  if (cells > 0xFFFFFFF0u || !std::isfinite(lo[0] + lo[1] + lo[2]))
     throw std::runtime_error("GPU engine: particles spread over too many cells (a runaway or non-finite particle)");
   if (cell_begin_.size() < cells + 1) cell_begin_.allocate(std::max(cells + 1, cell_begin_.size() * 5 / 4), "cell table");
   cell_key_kernel<Real><<<blocks_for(n_, 256), 256>>>(position_mass_.get(), static_cast<std::uint32_t>(n_),
@@ -336,7 +336,7 @@ void GpuEngineT<Real>::sort_particles() {
                                                       dims_[0], dims_[1], dims_[2], keys_[0].get(), order_[0].get());
   SPH_CUDA_CHECK_LAUNCH("cell_key_kernel");
   int bits = 1;
-  while (bits < 32 && (std::size_t{1} << bits) < (cells << kOctantBits)) ++bits;
+  while (bits < 32 && (std::size_t{1} << bits) < cells) ++bits;
   cub::DoubleBuffer<std::uint32_t> k(keys_[0].get(), keys_[1].get()), v(order_[0].get(), order_[1].get());
   std::size_t temp_bytes = sort_temp_.size();
   SPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(sort_temp_.get(), temp_bytes, k, v, static_cast<int>(n_), 0, bits));

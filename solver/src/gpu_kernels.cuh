@@ -38,15 +38,10 @@ __device__ inline void block_add(double v, double* target) {
   }
 }
 
-/// Sort keys are cell * 8 + octant: particles are ordered by cell and, inside a cell, by
-/// octant, so that the 32 threads of a warp sit close together and share more neighbours
-/// (less divergence in the neighbour loops).
-constexpr int kOctantBits = 3;
-
 /// Calls f(j) for every particle j in the 27 cells around particle i's cell.
 template <class F>
 __device__ inline void for_each_candidate(const CellView& cells, std::uint32_t i, F&& f) {
-  const std::uint32_t key = cells.cell_key[i] >> kOctantBits;
+  const std::uint32_t key = cells.cell_key[i];
   const int cx = static_cast<int>(key % static_cast<std::uint32_t>(cells.dims[0]));
   const int cy = static_cast<int>((key / static_cast<std::uint32_t>(cells.dims[0])) % static_cast<std::uint32_t>(cells.dims[1]));
   const int cz = static_cast<int>(key / static_cast<std::uint32_t>(cells.dims[0] * cells.dims[1]));
@@ -290,13 +285,10 @@ __global__ void cell_key_kernel(const Real4<Real>* x, std::uint32_t n, Real ox, 
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i >= n) return;
   const Real4<Real> q = x[i];
-  const Real fx = (q.x - ox) * inv_cell, fy = (q.y - oy) * inv_cell, fz = (q.z - oz) * inv_cell;
-  const int cx = min(max(static_cast<int>(fx), 0), dx - 1);
-  const int cy = min(max(static_cast<int>(fy), 0), dy - 1);
-  const int cz = min(max(static_cast<int>(fz), 0), dz - 1);
-  const int octant = (fz - Real(cz) >= Real(0.5) ? 4 : 0) | (fy - Real(cy) >= Real(0.5) ? 2 : 0) |
-                     (fx - Real(cx) >= Real(0.5) ? 1 : 0);
-  keys[i] = (static_cast<std::uint32_t>((cz * dy + cy) * dx + cx) << kOctantBits) | static_cast<std::uint32_t>(octant);
+  const int cx = min(max(static_cast<int>((q.x - ox) * inv_cell), 0), dx - 1);
+  const int cy = min(max(static_cast<int>((q.y - oy) * inv_cell), 0), dy - 1);
+  const int cz = min(max(static_cast<int>((q.z - oz) * inv_cell), 0), dz - 1);
+  keys[i] = static_cast<std::uint32_t>((cz * dy + cy) * dx + cx);
   values[i] = i;
 }
 
@@ -305,8 +297,8 @@ __global__ void cell_begin_kernel(const std::uint32_t* sorted_keys, std::uint32_
                                   std::uint32_t* cell_begin) {
   const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i > n) return;
-  const std::uint32_t lo = i == 0 ? 0 : (sorted_keys[i - 1] >> kOctantBits) + 1;
-  const std::uint32_t hi = i == n ? cells : sorted_keys[i] >> kOctantBits;
+  const std::uint32_t lo = i == 0 ? 0 : sorted_keys[i - 1] + 1;
+  const std::uint32_t hi = i == n ? cells : sorted_keys[i];
   for (std::uint32_t c = lo; c <= hi && c <= cells; ++c) cell_begin[c] = i;
 }
 
