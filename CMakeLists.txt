@@ -41,16 +41,14 @@ if(SPH_ENABLE_CUDA)
   endif()
 endif()
 
-# Git commit, recorded in every summary.json and benchmark result.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SPH_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(DEFINED SPH_GIT_COMMIT_OVERRIDE)
-  set(SPH_GIT_COMMIT "${SPH_GIT_COMMIT_OVERRIDE}")   # copies without .git (the GPU machine)
-endif()
-if(NOT SPH_GIT_COMMIT)
-  set(SPH_GIT_COMMIT "unknown")
-endif()
+# Git commit, recorded in every summary.json and benchmark result: regenerated at every build
+# (SPH_GIT_COMMIT_OVERRIDE for copies without .git, such as the GPU machine's).
+set(SPH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(sph_build_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${SPH_GENERATED_DIR}/sph_build_commit.h
+          -DOVERRIDE=${SPH_GIT_COMMIT_OVERRIDE} -P ${CMAKE_SOURCE_DIR}/cmake/write_commit.cmake
+  BYPRODUCTS ${SPH_GENERATED_DIR}/sph_build_commit.h
+  COMMENT "Recording the git commit")
 
 add_subdirectory(physics)
 add_subdirectory(core)

@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "sph/io/summary_writer.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
 #include "sph/scene/scene.hpp"
@@ -44,7 +45,7 @@ void BM_CpuEngineStep(benchmark::State& state) {
   state.counters["list_builds_per_step"] =
       static_cast<double>(engine.neighbour_list_builds() - builds0) / static_cast<double>(state.iterations());
   state.counters["threads"] = omp_get_max_threads();
-  state.SetLabel(std::string("float64 h/dp=1.7 commit ") + SPH_GIT_COMMIT);
+  state.SetLabel(std::string("float64 h/dp=1.7 commit ") + sph::io::build_commit());
 }
 BENCHMARK(BM_CpuEngineStep)->Arg(50)->Arg(40)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 

@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "sph/io/summary_writer.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/scene/scene.hpp"
 #include "sph/solver/gpu_engine.hpp"
@@ -46,7 +47,7 @@ void run_steps(benchmark::State& state, const sph::Scene& scene, sph::solver::Gp
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(n * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["device_bytes_per_particle"] = sph::solver::gpu_bytes_per_particle(precision);
-  state.SetLabel(sph::solver::gpu_description() + " | " + engine->precision() + " h/dp=1.7 commit " + SPH_GIT_COMMIT);
+  state.SetLabel(sph::solver::gpu_description() + " | " + engine->precision() + " h/dp=1.7 commit " + sph::io::build_commit());
 }
 
 void BM_GpuStepFootpadPaperSize(benchmark::State& state) {
@@ -99,7 +100,7 @@ void BM_GpuPhasesPaperSize(benchmark::State& state) {
   state.counters["passB_flop_frac"] = n * kFlopsPassB / (per_step(t.force_and_body_ms) * 1e-3) / kFlopRate;
   state.counters["passA_bw_frac"] = n * kBytesPassA / (per_step(t.strain_rate_and_stress_ms) * 1e-3) / kBandwidth;
   state.counters["passB_bw_frac"] = n * kBytesPassB / (per_step(t.force_and_body_ms) * 1e-3) / kBandwidth;
-  state.SetLabel(sph::solver::gpu_description() + " | " + engine->precision() + " commit " + SPH_GIT_COMMIT);
+  state.SetLabel(sph::solver::gpu_description() + " | " + engine->precision() + " commit " + sph::io::build_commit());
 }
 BENCHMARK(BM_GpuPhasesPaperSize)->Unit(benchmark::kMillisecond)->Iterations(30)->UseRealTime();
 

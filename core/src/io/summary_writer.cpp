@@ -13,6 +13,9 @@
 #ifndef SPH_VERSION
 #define SPH_VERSION "unknown"
 #endif
+#if __has_include("sph_build_commit.h")
+#include "sph_build_commit.h"
+#endif
 #ifndef SPH_GIT_COMMIT
 #define SPH_GIT_COMMIT "unknown"
 #endif
@@ -27,6 +30,8 @@ void write_summary_json(const std::string& path, const nlohmann::json& summary) 
       summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   write_text_file_atomically(path, text);
 }
+
+const char* build_commit() { return SPH_GIT_COMMIT; }
 
 nlohmann::json build_info() {
 #if defined(__clang__)

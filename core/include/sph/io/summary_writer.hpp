@@ -22,4 +22,7 @@ void write_summary_json(const std::string& path, const nlohmann::json& summary);
 /// stands in for any that is missing.
 nlohmann::json build_info();
 
+/// The git commit this library was built from ("+modified" when the tree had changes).
+const char* build_commit();
+
 }  // namespace sph::io
