@@ -29,7 +29,8 @@ sph::Scene footpad_scene(double dp, double lx, double ly, double lz) {
   return s;
 }
 
-void run_steps(benchmark::State& state, const sph::Scene& scene, sph::solver::GpuPrecision precision) {
+void run_steps(benchmark::State& state, const sph::Scene& scene, sph::solver::GpuPrecision precision,
+               bool warp_per_particle = false) {
   std::string why;
   if (!sph::solver::gpu_usable(&why)) {
     state.SkipWithError(("no usable GPU: " + why).c_str());
@@ -38,6 +39,7 @@ void run_steps(benchmark::State& state, const sph::Scene& scene, sph::solver::Gp
   const sph::ParticleSet particles = sph::generate_particles(scene);
   sph::solver::GpuEngineOptions options;
   options.precision = precision;
+  options.warp_per_particle = warp_per_particle;
   auto engine = sph::solver::make_gpu_engine(scene, particles, options);
   engine->release_bodies();
   for (int s = 0; s < 10; ++s) engine->step();  // into contact, first sorts done
@@ -52,9 +54,10 @@ void run_steps(benchmark::State& state, const sph::Scene& scene, sph::solver::Gp
 
 void BM_GpuStepFootpadPaperSize(benchmark::State& state) {
   // The paper's bed, 0.6 x 0.6 x 0.35 m, at dp = 2 mm: 15.75 M soil particles.
-  run_steps(state, footpad_scene(0.002, 0.6, 0.6, 0.35), sph::solver::GpuPrecision::float32);
+  // Arg: 0 = pass B one thread per particle (default), 1 = one warp per particle.
+  run_steps(state, footpad_scene(0.002, 0.6, 0.6, 0.35), sph::solver::GpuPrecision::float32, state.range(0) == 1);
 }
-BENCHMARK(BM_GpuStepFootpadPaperSize)->Unit(benchmark::kMillisecond)->MinTime(5.0)->UseRealTime();
+BENCHMARK(BM_GpuStepFootpadPaperSize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(5.0)->UseRealTime();
 
 void BM_GpuStepFootpadSmall(benchmark::State& state) {
   const auto precision = state.range(0) == 32 ? sph::solver::GpuPrecision::float32 : sph::solver::GpuPrecision::float64;

@@ -375,10 +375,12 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
     prm.artificial_stress_exponent = static_cast<Real>(scene_.numerics.artificial_stress_exponent);
     prm.inv_w_dp = Real(1) / kernel.value(static_cast<Real>(dp_));
     const Real constrained = material_.bulk_modulus + Real(4) * material_.shear_modulus / Real(3);
-    momentum_kernel<Real, decltype(kernel), kBlock><<<blocks_for(n_), kBlock>>>(
-        view(), cell_view(), kernel, prm, constrained, static_cast<Real>(scene_.numerics.gravity_m_s2),
-        half_dt_next_kick, options_.track_wall_reaction, poses_.get(), static_cast<int>(bodies_.size()),
-        scalars_.get());
+    auto* pass_b = options_.warp_per_particle ? momentum_kernel_warp<Real, decltype(kernel), kBlock>
+                                              : momentum_kernel<Real, decltype(kernel), kBlock>;
+    pass_b<<<blocks_for(n_), kBlock>>>(view(), cell_view(), kernel, prm, constrained,
+                                       static_cast<Real>(scene_.numerics.gravity_m_s2), half_dt_next_kick,
+                                       options_.track_wall_reaction, poses_.get(), static_cast<int>(bodies_.size()),
+                                       scalars_.get());
   });
   SPH_CUDA_CHECK_LAUNCH("momentum_kernel");
   pass_b_timer_.stop();

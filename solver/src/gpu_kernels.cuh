@@ -38,6 +38,22 @@ __device__ inline void block_add(double v, double* target) {
   }
 }
 
+/// Calls f(begin, end) for the 9 contiguous index ranges (x-rows of 3 cells) of the 27 cells
+/// around particle i's cell.
+template <class F>
+__device__ inline void for_each_candidate_row(const CellView& cells, std::uint32_t i, F&& f) {
+  const std::uint32_t key = cells.cell_key[i];
+  const int cx = static_cast<int>(key % static_cast<std::uint32_t>(cells.dims[0]));
+  const int cy = static_cast<int>((key / static_cast<std::uint32_t>(cells.dims[0])) % static_cast<std::uint32_t>(cells.dims[1]));
+  const int cz = static_cast<int>(key / static_cast<std::uint32_t>(cells.dims[0] * cells.dims[1]));
+  const int x0 = max(cx - 1, 0), x1 = min(cx + 1, cells.dims[0] - 1);
+  for (int z = max(cz - 1, 0); z <= min(cz + 1, cells.dims[2] - 1); ++z)
+    for (int y = max(cy - 1, 0); y <= min(cy + 1, cells.dims[1] - 1); ++y) {
+      const std::uint32_t row = static_cast<std::uint32_t>((z * cells.dims[1] + y) * cells.dims[0]);
+      f(cells.cell_begin[row + x0], cells.cell_begin[row + x1 + 1]);
+    }
+}
+
 /// Calls f(j) for every particle j in the 27 cells around particle i's cell.
 template <class F>
 __device__ inline void for_each_candidate(const CellView& cells, std::uint32_t i, F&& f) {
@@ -175,6 +191,141 @@ __device__ inline MomentumPoint<Real> load_point(const ParticleView<Real>& p, st
   return m;
 }
 
+/// Particle i as pass B sees it.
+template <class Real>
+struct MomentumTarget {
+  std::uint32_t index;
+  std::uint8_t kind;
+  std::int32_t body;
+  Real4<Real> position_mass;
+  MomentumPoint<Real> point;
+  bool tensile;
+};
+
+template <class Real>
+__device__ inline MomentumTarget<Real> load_target(const ParticleView<Real>& p, std::uint32_t i, Real constrained_modulus) {
+  MomentumTarget<Real> t;
+  t.index = i;
+  const std::uint32_t tag = p.tag[i];
+  t.kind = tag_kind(tag);
+  t.body = tag_body(tag);
+  t.position_mass = p.position_mass[i];
+  t.point = load_point(p, i, t.position_mass, constrained_modulus, t.tensile);
+  return t;
+}
+
+/// Sums of pass B for one particle.
+template <class Real>
+struct MomentumSums {
+  Vec3<Real> acceleration{};
+  Real viscous_power = 0, artificial_stress_power = 0;
+};
+
+/// True if j acts on target i in the momentum equation: inside the support, not i itself, and
+/// not excluded (internal forces of a rigid body cancel; wall-wall pairs move nothing).
+template <class Real>
+__device__ inline bool acts_on(const ParticleView<Real>& p, const MomentumTarget<Real>& t, std::uint32_t j, Real support2) {
+  const Real4<Real> xj = p.position_mass[j];
+  const Real dx = t.position_mass.x - xj.x, dy = t.position_mass.y - xj.y, dz = t.position_mass.z - xj.z;
+  const Real r2 = dx * dx + dy * dy + dz * dz;
+  if (r2 >= support2 || j == t.index || r2 == Real(0)) return false;
+  if (t.kind == kSoil) return true;
+  const std::uint32_t tag_j = p.tag[j];
+  const std::uint8_t kind_j = tag_kind(tag_j);
+  if (t.kind == kBody && kind_j == kBody && tag_body(tag_j) == t.body) return false;
+  if (t.kind == kWall && kind_j == kWall) return false;
+  return true;
+}
+
+/// Adds neighbour j's pair term (Eq. 16) to the sums of target i.
+template <class Real, class Kernel>
+__device__ inline void add_momentum_pair(const ParticleView<Real>& p, const MomentumTarget<Real>& t, std::uint32_t j,
+                                         const Kernel& kernel, const MomentumParameters<Real>& prm,
+                                         Real constrained_modulus, MomentumSums<Real>& sums) {
+  const Real4<Real> xj = p.position_mass[j];
+  const Vec3<Real> x_ij{t.position_mass.x - xj.x, t.position_mass.y - xj.y, t.position_mass.z - xj.z};
+  const Real r = math::sqrt(norm2(x_ij));
+  bool tensile_j = false;
+  const MomentumPoint<Real> pj = load_point(p, j, xj, constrained_modulus, tensile_j);
+  const Vec3<Real> grad_w = kernel.gradient_factor(r) * x_ij;
+  // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
+  const Real w = t.tensile || tensile_j ? kernel.value(r) : Real(0);
+  const MomentumPair<Real> pair = momentum_pair(t.point, pj, xj.w, w, grad_w, prm);
+  sums.acceleration += pair.acceleration;
+  sums.viscous_power += pair.viscous_power;
+  sums.artificial_stress_power += pair.artificial_stress_power;
+}
+
+/// What a particle's pass B contributes to the step's reductions.
+struct MomentumShares {
+  double viscous = 0, artificial_stress = 0, fx = 0, fy = 0, fz = 0;
+};
+
+/// Stores a^{n+1} of particle i from its sums and returns its shares; also the maxima of the
+/// soil's |a| and of |v| after the coming kick.
+template <class Real>
+__device__ inline MomentumShares finish_momentum(const ParticleView<Real>& p, const MomentumTarget<Real>& t,
+                                                 MomentumSums<Real> sums, Real gravity, Real half_dt,
+                                                 StepScalars* scalars) {
+  if (t.kind == kSoil) sums.acceleration.z -= gravity;
+  const Vec3<Real> acc = sums.acceleration;
+  const Real eps_p = p.acceleration_strain[t.index].w;
+  p.acceleration_strain[t.index] = {acc.x, acc.y, acc.z, eps_p};
+  MomentumShares s;
+  const double m = static_cast<double>(t.position_mass.w);
+  s.viscous = m * static_cast<double>(sums.viscous_power);
+  s.artificial_stress = m * static_cast<double>(sums.artificial_stress_power);
+  s.fx = m * static_cast<double>(acc.x);
+  s.fy = m * static_cast<double>(acc.y);
+  s.fz = m * static_cast<double>(acc.z);
+  if (t.kind == kSoil) {
+    const Vec3<Real> v = t.point.velocity + half_dt * acc;
+    atomic_max_nonneg_float(&scalars->max_speed2_bits, static_cast<float>(norm2(v)));
+    atomic_max_nonneg_float(&scalars->max_accel2_bits, static_cast<float>(norm2(acc)));
+  }
+  return s;
+}
+
+/// Block and warp reductions of the shares: powers, the walls' force, each body's force and
+/// torque about its centre of mass. Every thread of the block must call it.
+template <class Real, int kBlock>
+__device__ inline void reduce_momentum_shares(const MomentumShares& s, bool valid, std::uint8_t kind, std::int32_t body,
+                                              const Real4<Real>& position, bool walls, const BodyPose<Real>* poses,
+                                              int body_count, StepScalars* scalars) {
+  block_add<kBlock>(s.viscous, &scalars->viscous_power);
+  block_add<kBlock>(s.artificial_stress, &scalars->artificial_stress_power);
+  const unsigned lanes = 0xffffffffu;
+  const bool is_wall = valid && kind == kWall && walls;
+  if (__any_sync(lanes, is_wall)) {
+    double w[3] = {is_wall ? s.fx : 0.0, is_wall ? s.fy : 0.0, is_wall ? s.fz : 0.0};
+    for (int c = 0; c < 3; ++c) {
+      for (int o = 16; o > 0; o >>= 1) w[c] += __shfl_down_sync(lanes, w[c], o);
+      if ((threadIdx.x & 31) == 0) atomicAdd(&scalars->wall_force[c], w[c]);
+    }
+  }
+  const bool is_body = valid && kind == kBody;
+  if (__any_sync(lanes, is_body)) {
+    for (int b = 0; b < body_count; ++b) {
+      const bool mine = is_body && body == b;
+      if (!__any_sync(lanes, mine)) continue;
+      double t[6] = {0, 0, 0, 0, 0, 0};
+      if (mine) {
+        const Vec3<double> r{static_cast<double>(position.x - poses[b].position.x),
+                             static_cast<double>(position.y - poses[b].position.y),
+                             static_cast<double>(position.z - poses[b].position.z)};
+        const Vec3<double> f{s.fx, s.fy, s.fz};
+        const Vec3<double> q = cross(r, f);
+        t[0] = s.fx; t[1] = s.fy; t[2] = s.fz; t[3] = q.x; t[4] = q.y; t[5] = q.z;
+      }
+      for (int c = 0; c < 6; ++c) {
+        for (int o = 16; o > 0; o >>= 1) t[c] += __shfl_down_sync(lanes, t[c], o);
+        if ((threadIdx.x & 31) == 0) atomicAdd(&scalars->body[b][c], t[c]);
+      }
+    }
+  }
+}
+
+/// Pass B, one thread per particle.
 template <class Real, class Kernel, int kBlock>
 __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, CellView cells, Kernel kernel,
                                                           MomentumParameters<Real> prm, Real constrained_modulus,
@@ -182,97 +333,97 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
                                                           const BodyPose<Real>* poses, int body_count,
                                                           StepScalars* scalars) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
-  double viscous = 0, as_power = 0;
-  double fx = 0, fy = 0, fz = 0;
-  std::uint8_t kind = kWall;
-  std::int32_t body = -1;
-  Real4<Real> xi{};
-  if (i < p.n) {
-    const std::uint32_t tag = p.tag[i];
-    kind = tag_kind(tag);
-    body = tag_body(tag);
-    xi = p.position_mass[i];
-    if (kind != kWall || walls) {
-      bool tensile_i = false;
-      const MomentumPoint<Real> pi = load_point(p, i, xi, constrained_modulus, tensile_i);
+  MomentumShares shares;
+  MomentumTarget<Real> t{};
+  t.kind = kWall;
+  const bool valid = i < p.n;
+  if (valid) {
+    t = load_target(p, i, constrained_modulus);
+    if (t.kind != kWall || walls) {
       const Real support2 = kernel.support_radius() * kernel.support_radius();
-      Vec3<Real> acc{};
-      Real v_sum = 0, as_sum = 0;
+      MomentumSums<Real> sums;
       for_each_candidate(cells, i, [&](std::uint32_t j) {
-        const Real4<Real> xj = p.position_mass[j];
-        const Vec3<Real> x_ij{xi.x - xj.x, xi.y - xj.y, xi.z - xj.z};
-        const Real r2 = norm2(x_ij);
-        if (r2 >= support2 || j == i || r2 == Real(0)) return;
-        if (kind != kSoil) {
-          // Internal forces of a rigid body cancel; wall-wall pairs move nothing.
-          const std::uint32_t tag_j = p.tag[j];
-          const std::uint8_t kind_j = tag_kind(tag_j);
-          if (kind == kBody && kind_j == kBody && tag_body(tag_j) == body) return;
-          if (kind == kWall && kind_j == kWall) return;
-        }
-        bool tensile_j = false;
-        const MomentumPoint<Real> pj = load_point(p, j, xj, constrained_modulus, tensile_j);
-        const Real r = math::sqrt(r2);
-        const Vec3<Real> grad_w = kernel.gradient_factor(r) * x_ij;
-        // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
-        const Real w = tensile_i || tensile_j ? kernel.value(r) : Real(0);
-        const MomentumPair<Real> pair = momentum_pair(pi, pj, xj.w, w, grad_w, prm);
-        acc += pair.acceleration;
-        v_sum += pair.viscous_power;
-        as_sum += pair.artificial_stress_power;
+        if (acts_on(p, t, j, support2)) add_momentum_pair(p, t, j, kernel, prm, constrained_modulus, sums);
       });
-      if (kind == kSoil) acc.z -= gravity;
-      const Real eps_p = p.acceleration_strain[i].w;
-      p.acceleration_strain[i] = {acc.x, acc.y, acc.z, eps_p};
-      const double m = static_cast<double>(xi.w);
-      viscous = m * static_cast<double>(v_sum);
-      as_power = m * static_cast<double>(as_sum);
-      fx = m * static_cast<double>(acc.x);
-      fy = m * static_cast<double>(acc.y);
-      fz = m * static_cast<double>(acc.z);
-      if (kind == kSoil) {
-        const Real vx = pi.velocity.x + half_dt * acc.x, vy = pi.velocity.y + half_dt * acc.y,
-                   vz = pi.velocity.z + half_dt * acc.z;
-        atomic_max_nonneg_float(&scalars->max_speed2_bits, static_cast<float>(vx * vx + vy * vy + vz * vz));
-        atomic_max_nonneg_float(&scalars->max_accel2_bits, static_cast<float>(norm2(acc)));
-      }
+      shares = finish_momentum(p, t, sums, gravity, half_dt, scalars);
     } else {
       const Real eps_p = p.acceleration_strain[i].w;
       p.acceleration_strain[i] = {Real(0), Real(0), Real(0), eps_p};
     }
   }
-  block_add<kBlock>(viscous, &scalars->viscous_power);
-  block_add<kBlock>(as_power, &scalars->artificial_stress_power);
-  // Walls' and bodies' shares: warp-reduce per body (bodies are few), one atomic per warp.
-  const unsigned lanes = 0xffffffffu;
-  const bool is_wall = kind == kWall && walls && i < p.n;
-  if (__any_sync(lanes, is_wall)) {
-    double w[3] = {is_wall ? fx : 0.0, is_wall ? fy : 0.0, is_wall ? fz : 0.0};
-    for (int c = 0; c < 3; ++c) {
-      for (int o = 16; o > 0; o >>= 1) w[c] += __shfl_down_sync(lanes, w[c], o);
-      if ((threadIdx.x & 31) == 0) atomicAdd(&scalars->wall_force[c], w[c]);
+  reduce_momentum_shares<Real, kBlock>(shares, valid, t.kind, t.body, t.position_mass, walls, poses, body_count,
+                                       scalars);
+}
+
+/// Pass B, one warp per particle (experimental; GpuEngineOptions::warp_per_particle): the 32
+/// lanes test 32 candidates at a time, the neighbours found are queued in shared memory, and
+/// the pair terms are evaluated 32 at a time, so that no lane idles while another evaluates
+/// (a thread per particle evaluates the union of its warp's neighbour sets). A warp handles
+/// its 32 particles in turn and then finishes them one per lane.
+template <class Real, class Kernel, int kBlock>
+__global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real> p, CellView cells, Kernel kernel,
+                                                               MomentumParameters<Real> prm, Real constrained_modulus,
+                                                               Real gravity, Real half_dt, bool walls,
+                                                               const BodyPose<Real>* poses, int body_count,
+                                                               StepScalars* scalars) {
+  const unsigned all = 0xffffffffu;
+  const unsigned lane = threadIdx.x & 31u;
+  const std::uint32_t warp_first = blockIdx.x * kBlock + (threadIdx.x & ~31u);
+  __shared__ std::uint32_t queues[kBlock / 32][64];
+  std::uint32_t* queue = queues[threadIdx.x >> 5];
+  const Real support2 = kernel.support_radius() * kernel.support_radius();
+  MomentumSums<Real> mine;  // lane k: the sums of particle warp_first + k
+  for (unsigned k = 0; k < 32; ++k) {
+    const std::uint32_t i = warp_first + k;
+    if (i >= p.n) break;  // uniform over the warp
+    const MomentumTarget<Real> t = load_target(p, i, constrained_modulus);
+    if (t.kind == kWall && !walls) continue;
+    MomentumSums<Real> part;
+    int queued = 0;
+    for_each_candidate_row(cells, i, [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t base = begin; base < end; base += 32) {
+        const std::uint32_t j = base + lane;
+        const bool hit = j < end && acts_on(p, t, j, support2);
+        const unsigned mask = __ballot_sync(all, hit);
+        if (hit) queue[queued + __popc(mask & ((1u << lane) - 1u))] = j;
+        queued += __popc(mask);
+        __syncwarp();
+        if (queued >= 32) {
+          add_momentum_pair(p, t, queue[lane], kernel, prm, constrained_modulus, part);
+          __syncwarp();
+          if (static_cast<int>(lane) < queued - 32) queue[lane] = queue[32 + lane];
+          __syncwarp();
+          queued -= 32;
+        }
+      }
+    });
+    if (static_cast<int>(lane) < queued) add_momentum_pair(p, t, queue[lane], kernel, prm, constrained_modulus, part);
+    __syncwarp();
+    for (int o = 16; o > 0; o >>= 1) {
+      part.acceleration.x += __shfl_xor_sync(all, part.acceleration.x, o);
+      part.acceleration.y += __shfl_xor_sync(all, part.acceleration.y, o);
+      part.acceleration.z += __shfl_xor_sync(all, part.acceleration.z, o);
+      part.viscous_power += __shfl_xor_sync(all, part.viscous_power, o);
+      part.artificial_stress_power += __shfl_xor_sync(all, part.artificial_stress_power, o);
+    }
+    if (lane == k) mine = part;
+  }
+  const std::uint32_t i = warp_first + lane;
+  MomentumShares shares;
+  MomentumTarget<Real> t{};
+  t.kind = kWall;
+  const bool valid = i < p.n;
+  if (valid) {
+    t = load_target(p, i, constrained_modulus);
+    if (t.kind != kWall || walls) {
+      shares = finish_momentum(p, t, mine, gravity, half_dt, scalars);
+    } else {
+      const Real eps_p = p.acceleration_strain[i].w;
+      p.acceleration_strain[i] = {Real(0), Real(0), Real(0), eps_p};
     }
   }
-  const bool is_body = kind == kBody && i < p.n;
-  if (__any_sync(lanes, is_body)) {
-    for (int b = 0; b < body_count; ++b) {
-      const bool mine = is_body && body == b;
-      if (!__any_sync(lanes, mine)) continue;
-      double s[6] = {0, 0, 0, 0, 0, 0};
-      if (mine) {
-        const Vec3<double> r{static_cast<double>(xi.x - poses[b].position.x),
-                             static_cast<double>(xi.y - poses[b].position.y),
-                             static_cast<double>(xi.z - poses[b].position.z)};
-        const Vec3<double> f{fx, fy, fz};
-        const Vec3<double> t = cross(r, f);
-        s[0] = fx; s[1] = fy; s[2] = fz; s[3] = t.x; s[4] = t.y; s[5] = t.z;
-      }
-      for (int c = 0; c < 6; ++c) {
-        for (int o = 16; o > 0; o >>= 1) s[c] += __shfl_down_sync(lanes, s[c], o);
-        if ((threadIdx.x & 31) == 0) atomicAdd(&scalars->body[b][c], s[c]);
-      }
-    }
-  }
+  reduce_momentum_shares<Real, kBlock>(shares, valid, t.kind, t.body, t.position_mass, walls, poses, body_count,
+                                       scalars);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -82,13 +82,14 @@ Fields fields_by_id(const sph::ParticleSet& p, const sph::ParticleSet& initial) 
   return f;
 }
 
-TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
-  SPH_SKIP_WITHOUT_GPU();
+void compare_fields_after_first_steps(bool warp_per_particle) {
   const sph::Scene scene = comparison_scene();
   const sph::ParticleSet initial = sph::generate_particles(scene);
   ASSERT_GE(initial.size(), 50000u);
   sph::reference::CpuEngine cpu(scene, initial);
-  auto gpu = sph::solver::make_gpu_engine(scene, initial);
+  sph::solver::GpuEngineOptions options;
+  options.warp_per_particle = warp_per_particle;
+  auto gpu = sph::solver::make_gpu_engine(scene, initial, options);
   cpu.release_bodies();
   gpu->release_bodies();
   const int steps = sph::test::kGpuComparisonSteps;
@@ -109,6 +110,16 @@ TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
   EXPECT_TRUE(sph::test::relative_l2_within(a.velocity, b.velocity, bound)) << "velocity";
   EXPECT_TRUE(sph::test::relative_l2_within(a.stress, b.stress, bound)) << "stress";
   EXPECT_NEAR(gpu->body_diagnostics()[0].position.z, cpu.body_diagnostics()[0].position.z, 1e-6);
+}
+
+TEST(GpuVsCpu, FieldsAfterTheFirstStepsAgreeWithinFloatTolerance) {
+  SPH_SKIP_WITHOUT_GPU();
+  compare_fields_after_first_steps(false);
+}
+
+TEST(GpuVsCpu, WarpPerParticleForcePassAgreesToo) {
+  SPH_SKIP_WITHOUT_GPU();
+  compare_fields_after_first_steps(true);
 }
 
 TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {

@@ -20,6 +20,9 @@ struct GpuEngineOptions {
   double skin_ratio = 0.2;            ///< cell-list skin in dp: re-sort when a particle moved > skin/2
   bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
   bool profile_phases = false;        ///< time each phase with CUDA events (benchmarks)
+  /// Pass B with one warp per particle and compacted neighbour queues (experimental, not yet
+  /// measured on a GPU: see solver/PERFORMANCE.md); default: one thread per particle.
+  bool warp_per_particle = false;
 };
 
 /// Device time of each phase of the steps taken since the last reset (milliseconds), from CUDA
