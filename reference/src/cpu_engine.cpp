@@ -61,9 +61,13 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
   }
   update_body_particles();
   rebuild_neighbours();
-  // Initial state: R and c from the initial stress, a^0 from a first momentum pass.
+  // Initial state: the stress returned to the yield surface if it is inadmissible (as the GPU
+  // engine's first zero-length constitutive pass does), R and c from it, a^0 from a first
+  // momentum pass.
   for (std::size_t i = 0; i < n; ++i) {
-    const Sym3<double> s{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
+    const Sym3<double> s = return_to_yield_surface(
+        Sym3<double>{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]}, material_);
+    p_.sxx[i] = s.xx; p_.syy[i] = s.yy; p_.szz[i] = s.zz; p_.sxy[i] = s.xy; p_.syz[i] = s.yz; p_.sxz[i] = s.xz;
     const Sym3<double> r = artificial_stress(s, p_.density[i], scene_.numerics.artificial_stress_epsilon);
     rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
   }

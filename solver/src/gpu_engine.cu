@@ -108,7 +108,7 @@ class GpuEngineT final : public GpuEngine {
  private:
   ParticleView<Real> view() const;
   CellView cell_view() const;
-  void sort_particles();
+  void sort_particles(double step_displacement = 0);
   void upload_poses();
   void pass_momentum(Real half_dt_next_kick);
   template <class F>
@@ -135,6 +135,7 @@ class GpuEngineT final : public GpuEngine {
   double displacement_bound_ = 1e300;  // forces a sort before the first pass
   // Bodies.
   std::vector<HostRigidBody> bodies_;
+  std::vector<double> body_reach_;  ///< largest distance of a body particle from its centre of mass
   DeviceBuffer<BodyPose<Real>> poses_;
   DeviceBuffer<Real> body_offsets_;
   std::uint32_t first_body_id_ = 0;
@@ -260,6 +261,13 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   }
   const double z_surface = bed_surface_z(scene_);
   for (const BodyParams& b : scene_.bodies) bodies_.push_back(make_host_rigid_body(b, z_surface));
+  body_reach_.assign(bodies_.size(), 0.0);
+  for (std::size_t i = 0; i < n_; ++i)
+    if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
+      const double r = std::sqrt(ps.body_rx[i] * ps.body_rx[i] + ps.body_ry[i] * ps.body_ry[i] + ps.body_rz[i] * ps.body_rz[i]);
+      double& reach = body_reach_[static_cast<std::size_t>(ps.body_id[i])];
+      reach = std::max(reach, r);
+    }
   release_bodies();  // sets velocities per motion and uploads poses
   // Initial R from the initial stress and a^0 from a first momentum pass.
   sort_particles();
@@ -309,7 +317,8 @@ void GpuEngineT<Real>::upload_poses() {
 }
 
 template <class Real>
-void GpuEngineT<Real>::sort_particles() {
+void GpuEngineT<Real>::sort_particles(double step_displacement) {
+  cell_size_ = 2.0 * h_ + std::max(options_.skin_ratio * dp_, 2.2 * step_displacement);
   sort_timer_.start();
   ++phases_.sorts;
   const int big = 0x7FFFFFFF;
@@ -328,7 +337,8 @@ void GpuEngineT<Real>::sort_particles() {
     dims_[a] = std::max(1, static_cast<int>(std::floor((hi - lo[a]) / cell_size_)) + 1);
     cells *= static_cast<std::size_t>(dims_[a]);
   }
-  if (cells > 0xFFFFFFF0u || !std::isfinite(lo[0] + lo[1] + lo[2]))
+  // Cell indices are computed in int in the kernels: at most 2^31 - 1 cells.
+  if (cells > 0x7FFFFFF0u || !std::isfinite(lo[0] + lo[1] + lo[2]))
     throw std::runtime_error("GPU engine: particles spread over too many cells (a runaway or non-finite particle)");
   if (cell_begin_.size() < cells + 1) cell_begin_.allocate(std::max(cells + 1, cell_begin_.size() * 5 / 4), "cell table");
   cell_key_kernel<Real><<<blocks_for(n_, 256), 256>>>(position_mass_.get(), static_cast<std::uint32_t>(n_),
@@ -400,17 +410,30 @@ template <class Real>
 void GpuEngineT<Real>::step() {
   // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
   const double g = scene_.numerics.gravity_m_s2;
-  double vmax = max_speed_, amax = max_accel_;
-  for (const HostRigidBody& b : bodies_) {
-    vmax = std::max(vmax, norm(b.state.velocity) + norm(b.state.angular_velocity) * 2.0 * b.geometry.height);
-    amax = std::max(amax, norm((1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g}));
+  double vmax = max_speed_, amax = max_accel_, amax_particles = max_accel_;
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    const HostRigidBody& b = bodies_[k];
+    // Body particles: |V + Omega x r| <= |V| + |Omega| r_max; their acceleration is bounded by
+    // |F/M + g| + (|tau| / I_min + |Omega|^2) r_max.
+    const double reach = body_reach_[k];
+    const Vec3<double>& inertia = b.state.inertia_body;
+    const double i_min = std::min(inertia.x, std::min(inertia.y, inertia.z));
+    const double w = norm(b.state.angular_velocity);
+    vmax = std::max(vmax, norm(b.state.velocity) + w * reach);
+    const double linear = norm((1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g});
+    amax = std::max(amax, linear);  // the time-step limit uses the bodies' linear acceleration, as the CPU engine
+    amax_particles = std::max(amax_particles, linear + (b.state.motion == BodyMotion::free
+                                                            ? (norm(b.torque) / i_min + w * w) * reach
+                                                            : 0.0));
   }
   double dt = scene_.numerics.cfl_number * h_ / (c0_ + vmax);
   if (amax > 0) dt = std::min(dt, scene_.numerics.force_time_step_factor * std::sqrt(h_ / amax));
   dt_ = dt;
-  // Worst displacement of any particle this step: (|v|max + |a|max dt) dt.
-  const double step_displacement = (vmax + amax * dt) * dt;
-  if (displacement_bound_ + step_displacement > 0.5 * options_.skin_ratio * dp_) sort_particles();
+  // Worst displacement of any particle this step: (|v|max + |a|max dt) dt. A sort makes its
+  // cells wide enough for at least this whole step (2h + max(skin, 2.2 x this step)), so no
+  // pair within 2h can be missed even when one step moves a particle more than skin/2.
+  const double step_displacement = (vmax + amax_particles * dt) * dt;
+  if (displacement_bound_ + step_displacement > 0.5 * (cell_size_ - 2.0 * h_)) sort_particles(step_displacement);
   displacement_bound_ += step_displacement;
 
   const Vec3<double> gravity{0.0, 0.0, -g};

@@ -21,10 +21,15 @@
 //     eps_p_bar += sqrt(2/3 de_p : de_p),
 //     de_p = lambda_dot dt s_half / (2 sqrt(J2_half))      (plastic-multiplier part, dg/ds)
 //          + (s_trial - s_final) / (2G)                     (scaling-back correction)
-// Plastic work density (energy dissipated per unit volume over the step):
-//     w_p = sigma_half : [lambda_dot dt (a_psi I + s_half / (2 sqrt J2_half))]
-//         + sigma_final : C^{-1} : (sigma_trial - sigma_final),
-//     C^{-1} : d = dev(d) / (2G) + tr(d) / (9K) I.
+// Plastic work density (energy dissipated per unit volume over the step), as the part of the
+// stress power that the elastic energy does not store:
+//     w_p = (sigma^n + sigma^{n+1})/2 : D dt - [e(sigma^{n+1}) - e(sigma^n)],
+//     e = J2/(2G) + I1^2/(18K)   (elastic_energy_density below),
+// on steps with plastic flow or a return (0 on elastic steps). The trapezoidal stress power is
+// exactly what the kick-drift-kick momentum pass delivers to the particle, and the Jaumann
+// rotation does no work, so this closes the energy budget; evaluating the flow rule's
+// dissipation at the rate's midpoint stress instead over-counts it near the apex, where the
+// return resets the stress every step.
 #include "sph/physics/material.hpp"
 #include "sph/physics/tensor.hpp"
 
@@ -117,6 +122,14 @@ SPH_HD Sym3<T> return_to_yield_surface(Sym3<T> stress, const DruckerPragerMateri
   return stress;
 }
 
+/// Elastic strain energy density of a stress state, e = J2/(2G) + I1^2/(18K).
+template <class T>
+SPH_HD T elastic_energy_density(const Sym3<T>& stress, const DruckerPragerMaterial<T>& m) {
+  const Sym3<T> s = deviator(stress);
+  const T i1 = stress.trace();
+  return j2_of_deviator(s) / (T(2) * m.shear_modulus) + i1 * i1 / (T(18) * m.bulk_modulus);
+}
+
 /// One constitutive step: stress from `stress` over dt under the velocity gradient L.
 template <class T>
 SPH_HD StressUpdate<T> drucker_prager_update(const Sym3<T>& stress, const Mat3<T>& velocity_gradient, T dt,
@@ -135,30 +148,16 @@ SPH_HD StressUpdate<T> drucker_prager_update(const Sym3<T>& stress, const Mat3<T
   // Plastic deviatoric strain increment (see header comment).
   const T two_g = T(2) * m.shear_modulus;
   Sym3<T> dep = (T(1) / two_g) * (deviator(trial) - deviator(out.stress));
-  T work = 0;
-  if (rate_half.lambda_dot > T(0)) {
-    const T dl = rate_half.lambda_dot * dt;
-    work += dl * m.alpha_psi * stress_half.trace();  // volumetric part, sigma : (a_psi I)
-    if (rate_half.sqrt_j2 > T(0)) {                   // zero at the apex (see stress_rate)
-      const Sym3<T> flow_dev = (T(0.5) / rate_half.sqrt_j2) * rate_half.s;
-      dep = dep + dl * flow_dev;
-      work += dl * ddot(stress_half, flow_dev);
-    }
-  }
+  const bool returned = ddot(trial - out.stress, trial - out.stress) > T(0);
+  if (rate_half.lambda_dot > T(0) && rate_half.sqrt_j2 > T(0))  // zero at the apex (see stress_rate)
+    dep = dep + (rate_half.lambda_dot * dt * T(0.5) / rate_half.sqrt_j2) * rate_half.s;
   out.plastic_strain_increment = math::sqrt(T(2) / T(3) * ddot(dep, dep));
-  const Sym3<T> d = trial - out.stress;
-  work += ddot(deviator(out.stress), deviator(d)) / two_g +
-          out.stress.trace() * d.trace() / (T(9) * m.bulk_modulus);
-  out.plastic_work_density = work;
+  if (rate_half.lambda_dot > T(0) || rate0.lambda_dot > T(0) || returned) {
+    out.plastic_work_density = T(0.5) * dt * ddot(stress + out.stress, strain_rate) -
+                               (elastic_energy_density(out.stress, m) - elastic_energy_density(stress, m));
+  }
   return out;
 }
 
-/// Elastic strain energy density of a stress state, e = J2/(2G) + I1^2/(18K).
-template <class T>
-SPH_HD T elastic_energy_density(const Sym3<T>& stress, const DruckerPragerMaterial<T>& m) {
-  const Sym3<T> s = deviator(stress);
-  const T i1 = stress.trace();
-  return j2_of_deviator(s) / (T(2) * m.shear_modulus) + i1 * i1 / (T(18) * m.bulk_modulus);
-}
 
 }  // namespace sph
