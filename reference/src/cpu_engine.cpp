@@ -305,13 +305,7 @@ StepDiagnostics CpuEngine::diagnostics() {
   d.energy.gravitational = pe;
   d.energy.elastic = el;
   d.momentum = {px, py, pz};
-  d.bodies = body_diagnostics();
-  for (const HostRigidBody& b : bodies_) {
-    d.energy.kinetic_bodies += kinetic_energy(b);
-    d.energy.gravitational += b.state.mass * g * b.state.position.z;
-    d.momentum += b.state.mass * b.state.velocity;
-    vmax2 = std::max(vmax2, norm2(b.state.velocity));
-  }
+  add_bodies(d, bodies_, g, vmax2);
   d.max_speed = std::sqrt(vmax2);
   d.wall_impulse = wall_impulse_;
   d.gravity_impulse = gravity_impulse_;

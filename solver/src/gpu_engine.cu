@@ -540,13 +540,7 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
   d.momentum = {s.momentum[0], s.momentum[1], s.momentum[2]};
   double vmax2 = static_cast<double>(bits_to_float(s.max_speed2_bits));
   const double g = scene_.numerics.gravity_m_s2;
-  d.bodies = body_diagnostics();
-  for (const HostRigidBody& b : bodies_) {
-    d.energy.kinetic_bodies += kinetic_energy(b);
-    d.energy.gravitational += b.state.mass * g * b.state.position.z;
-    d.momentum += b.state.mass * b.state.velocity;
-    vmax2 = std::max(vmax2, norm2(b.state.velocity));
-  }
+  add_bodies(d, bodies_, g, vmax2);
   d.max_speed = std::sqrt(vmax2);
   d.wall_impulse = wall_impulse_;
   d.gravity_impulse = gravity_impulse_;

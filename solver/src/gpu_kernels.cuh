@@ -57,17 +57,9 @@ __device__ inline void for_each_candidate_row(const CellView& cells, std::uint32
 /// Calls f(j) for every particle j in the 27 cells around particle i's cell.
 template <class F>
 __device__ inline void for_each_candidate(const CellView& cells, std::uint32_t i, F&& f) {
-  const std::uint32_t key = cells.cell_key[i];
-  const int cx = static_cast<int>(key % static_cast<std::uint32_t>(cells.dims[0]));
-  const int cy = static_cast<int>((key / static_cast<std::uint32_t>(cells.dims[0])) % static_cast<std::uint32_t>(cells.dims[1]));
-  const int cz = static_cast<int>(key / static_cast<std::uint32_t>(cells.dims[0] * cells.dims[1]));
-  const int x0 = max(cx - 1, 0), x1 = min(cx + 1, cells.dims[0] - 1);
-  for (int z = max(cz - 1, 0); z <= min(cz + 1, cells.dims[2] - 1); ++z)
-    for (int y = max(cy - 1, 0); y <= min(cy + 1, cells.dims[1] - 1); ++y) {
-      const std::uint32_t row = static_cast<std::uint32_t>((z * cells.dims[1] + y) * cells.dims[0]);
-      const std::uint32_t b = cells.cell_begin[row + x0], e = cells.cell_begin[row + x1 + 1];
-      for (std::uint32_t j = b; j < e; ++j) f(j);
-    }
+  for_each_candidate_row(cells, i, [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t j = begin; j < end; ++j) f(j);
+  });
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1,5 +1,6 @@
 #include "sph/bodies/host_rigid_body.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sph {
@@ -61,6 +62,16 @@ double kinetic_energy(const HostRigidBody& b) {
   const Vec3<double> w = rotate_inverse(b.state.orientation, b.state.angular_velocity);
   const Vec3<double>& i = b.state.inertia_body;
   return 0.5 * b.state.mass * norm2(b.state.velocity) + 0.5 * (i.x * w.x * w.x + i.y * w.y * w.y + i.z * w.z * w.z);
+}
+
+void add_bodies(StepDiagnostics& d, const std::vector<HostRigidBody>& bodies, double gravity, double& max_speed2) {
+  for (const HostRigidBody& b : bodies) {
+    d.bodies.push_back(diagnose(b, gravity));
+    d.energy.kinetic_bodies += kinetic_energy(b);
+    d.energy.gravitational += b.state.mass * gravity * b.state.position.z;
+    d.momentum += b.state.mass * b.state.velocity;
+    max_speed2 = std::max(max_speed2, norm2(b.state.velocity));
+  }
 }
 
 double bed_surface_z(const Scene& scene) {

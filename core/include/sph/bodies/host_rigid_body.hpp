@@ -3,6 +3,8 @@
 // says it does once released, its geometry, and the soil's last force and torque on it. The
 // engines integrate it with the shared kick/drift of rigid_body.hpp; this file only sets it up
 // and reads it out, so that the two engines cannot disagree on either.
+#include <vector>
+
 #include "sph/bodies/body_geometry.hpp"
 #include "sph/physics/rigid_body.hpp"
 #include "sph/run/engine.hpp"
@@ -35,6 +37,10 @@ BodyDiagnostics diagnose(const HostRigidBody& body, double gravity);
 
 /// 1/2 M V^2 + 1/2 Omega . I Omega.
 double kinetic_energy(const HostRigidBody& body);
+
+/// Adds the bodies to a step's diagnostics: their BodyDiagnostics, kinetic and gravitational
+/// energy and momentum; `max_speed2` grows to cover their speed.
+void add_bodies(StepDiagnostics& d, const std::vector<HostRigidBody>& bodies, double gravity, double& max_speed2);
 
 /// z of the bed surface: the top of the soil lattice.
 double bed_surface_z(const Scene& scene);

@@ -75,8 +75,6 @@ class CpuEngine final : public Engine {
   const ParticleSet& particles() const { return p_; }
   const std::vector<HostRigidBody>& bodies() const { return bodies_; }
   std::size_t neighbour_list_builds() const { return list_builds_; }
-  /// Forces every later neighbour search to use the O(N^2) oracle (tests).
-  void use_brute_force_neighbours(bool on) { brute_force_ = on; }
 
  private:
   void compute_time_step();
@@ -98,7 +96,6 @@ class CpuEngine final : public Engine {
   std::vector<double> rxx_, ryy_, rzz_, rxy_, ryz_, rxz_;  // artificial stress R
   std::vector<double> sound_speed_, density_next_;
   std::vector<double> x_built_, y_built_, z_built_;   // positions at the last list build
-  std::vector<double> viscous_power_, as_power_;      // per particle, from the last pass B
   std::vector<KinematicRecord> kinematic_records_;  // pass A scratch
   std::vector<MomentumRecord> momentum_records_;    // pass B scratch
   NeighbourList neighbours_;
