@@ -69,3 +69,29 @@ TEST(Settling, HeldBodiesStayPutAndReleaseGivesTheSceneVelocity) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(HemisphereNosedBody, EntersTheBedNoseFirst) {
+  // The paper's validation impactor shape (SPEC 2): the nose, not a flat face, meets the soil.
+  sph::Scene scene = sph::test::small_impact(0.004, 0.04, sph::BodyMotion::vertical, {0.0, 0.0, -3.0});
+  scene.bodies[0].shape = sph::BodyShape::hemisphere_nosed;
+  scene.bodies[0].height_m = 0.04;
+  scene.bodies[0].mass_kg = 0.5;
+  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene));
+  engine.release_bodies();
+  const double z_surface = scene.domain.bed_size_m[2];
+  // At t = 0 the lowest point is the nose tip, initial_gap_m above the surface.
+  EXPECT_NEAR(engine.body_diagnostics()[0].lowest_point_z, z_surface + scene.bodies[0].initial_gap_m, 1e-12);
+  double peak = 0;
+  while (engine.time() < 0.004) {
+    engine.step();
+    peak = std::max(peak, engine.body_diagnostics()[0].force.z);
+  }
+  const auto b = engine.body_diagnostics()[0];
+  EXPECT_GT(z_surface - b.lowest_point_z, 0.0) << "the nose is below the surface";
+  EXPECT_GT(peak, 1.0) << "the soil pushed back";
+  EXPECT_GT(b.velocity.z, -3.0) << "and slowed the body";
+}
+
+}  // namespace
