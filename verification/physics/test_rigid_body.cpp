@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "compare.hpp"
+#include "quadrature.hpp"
 #include "sph/physics/rigid_body.hpp"
 #include "sph/physics/tensor.hpp"
 #include "tolerances.hpp"
@@ -83,32 +84,10 @@ double closed_form_z_max(const ImpactCase& p) {
   return a / c + 0.5 * p.d1 * lambert_w0(X);
 }
 
-/// Gauss-Legendre rule on [0, 1] (Newton on the Legendre recurrence).
-double gauss_legendre_01(int n, const std::function<double(double)>& f) {
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = z;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::fabs(dz) < 1e-16) break;
-    }
-    const double w = 2.0 / ((1.0 - z * z) * dp * dp);
-    sum += 0.5 * w * f(0.5 * (z + 1.0));
-  }
-  return sum;
-}
-
 double closed_form_t_max(const ImpactCase& p) {
   const double zm = closed_form_z_max(p);
-  return gauss_legendre_01(64, [&](double s) { return 2.0 * zm * s / std::sqrt(u_of_z(p, zm * (1.0 - s * s))); });
+  return sph::verification::GaussLegendre(64).integrate(
+      [&](double s) { return 2.0 * zm * s / std::sqrt(u_of_z(p, zm * (1.0 - s * s))); }, 0.0, 1.0, 1);
 }
 
 TEST(RigidBodyClosedForm, LambertWItself) {
