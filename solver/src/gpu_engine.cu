@@ -110,6 +110,7 @@ class GpuEngineT final : public GpuEngine {
   CellView cell_view() const;
   void sort_particles(double step_displacement = 0);
   void upload_poses();
+  void set_body_particle_velocities();
   void pass_momentum(Real half_dt_next_kick);
   template <class F>
   void with_device_kernel(F&& f) const;
@@ -285,19 +286,23 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
 template <class Real>
 void GpuEngineT<Real>::release_bodies() {
   for (HostRigidBody& b : bodies_) release(b);
-  upload_poses();
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), false, poses_.get(),
-                                                              body_offsets_.get(), first_body_id_, scalars_.get());
-  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (release)");
+  set_body_particle_velocities();
 }
 
 template <class Real>
 void GpuEngineT<Real>::hold_bodies() {
   for (HostRigidBody& b : bodies_) hold(b);
+  set_body_particle_velocities();
+}
+
+/// Uploads the poses and gives the body particles their bodies' velocities (a kick-drift
+/// launch of zero length: soil and walls unchanged).
+template <class Real>
+void GpuEngineT<Real>::set_body_particle_velocities() {
   upload_poses();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), Real(0), Real(1), false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
-  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (hold)");
+  SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (body velocities)");
 }
 
 template <class Real>

@@ -278,6 +278,13 @@ __device__ inline MomentumShares finish_momentum(const ParticleView<Real>& p, co
   return s;
 }
 
+/// a = 0 for a particle pass B skips; the accumulated plastic strain (same 4-vector) stays.
+template <class Real>
+__device__ inline void clear_acceleration(const ParticleView<Real>& p, std::uint32_t i) {
+  const Real eps_p = p.acceleration_strain[i].w;
+  p.acceleration_strain[i] = {Real(0), Real(0), Real(0), eps_p};
+}
+
 /// Block and warp reductions of the shares: powers, the walls' force, each body's force and
 /// torque about its centre of mass. Every thread of the block must call it.
 template <class Real, int kBlock>
@@ -339,8 +346,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
       });
       shares = finish_momentum(p, t, sums, gravity, half_dt, scalars);
     } else {
-      const Real eps_p = p.acceleration_strain[i].w;
-      p.acceleration_strain[i] = {Real(0), Real(0), Real(0), eps_p};
+      clear_acceleration(p, i);  // a wall, when wall reactions are not tracked
     }
   }
   reduce_momentum_shares<Real, kBlock>(shares, valid, t.kind, t.body, t.position_mass, walls, poses, body_count,
@@ -410,8 +416,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
     if (t.kind != kWall || walls) {
       shares = finish_momentum(p, t, mine, gravity, half_dt, scalars);
     } else {
-      const Real eps_p = p.acceleration_strain[i].w;
-      p.acceleration_strain[i] = {Real(0), Real(0), Real(0), eps_p};
+      clear_acceleration(p, i);  // a wall, when wall reactions are not tracked
     }
   }
   reduce_momentum_shares<Real, kBlock>(shares, valid, t.kind, t.body, t.position_mass, walls, poses, body_count,
