@@ -142,7 +142,7 @@ void BM_GpuPhasesPaperSize(benchmark::State& state) {
   state.SetLabel(sph::solver::gpu_description() + " | " + engine->precision() + " " + strategy_label(options) +
                  " commit " + sph::io::build_commit());
 }
-BENCHMARK(BM_GpuPhasesPaperSize)->ArgName("strategy")->Arg(1)->Arg(2)->Arg(1102)->Unit(benchmark::kMillisecond)->Iterations(30)->UseRealTime();
+BENCHMARK(BM_GpuPhasesPaperSize)->ArgName("strategy")->Arg(1)->Arg(2)->Arg(3)->Arg(1102)->Unit(benchmark::kMillisecond)->Iterations(30)->UseRealTime();
 
 }  // namespace
 
