@@ -1,0 +1,54 @@
+# verification/stability: stability stress tests (issue 5, part 3) - a Python tool
+# (stability.py, the package sph_stability; numpy, h5py, PyYAML, matplotlib), no build step.
+#   unit: the metrics (non-affine disorder, clumping, nearest neighbours, surface drift, kernel
+#         sums against SPEC.md's lattice values, the disorder bound's justification), the
+#         ladder + bisection, derived scenes and the loader probes (with the real `sph
+#         validate` on every shipped and derived scene), the pipeline with a stand-in sph;
+#   slow: the four studies on the real CPU engine, from scratch, with their bounds: the CFL
+#         sweep, the settled bed (1 s), the impacts (16 m/s, 10 kg), the tension pair
+#         (measured times in README.md).
+if(NOT SPH_BUILD_TESTS)
+  return()
+endif()
+set(SPH_STABILITY_PYTHON "/usr/bin/python3" CACHE FILEPATH
+    "Python 3 with numpy, h5py, PyYAML and matplotlib for verification/stability")
+if(NOT EXISTS "${SPH_STABILITY_PYTHON}")
+  message(STATUS "verification/stability: no tests: no Python at ${SPH_STABILITY_PYTHON} "
+                 "(set SPH_STABILITY_PYTHON)")
+  return()
+endif()
+execute_process(COMMAND "${SPH_STABILITY_PYTHON}" -c "import numpy, h5py, yaml, matplotlib"
+                RESULT_VARIABLE _sph_stability_import_rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT _sph_stability_import_rc EQUAL 0)
+  message(STATUS "verification/stability: no tests: ${SPH_STABILITY_PYTHON} cannot import "
+                 "numpy, h5py, yaml and matplotlib (Debian: python3-numpy python3-h5py "
+                 "python3-yaml python3-matplotlib)")
+  return()
+endif()
+
+set(_sph_stability_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+if(TARGET sph)
+  list(APPEND _sph_stability_env "SPH_EXECUTABLE=$<TARGET_FILE:sph>")
+endif()
+foreach(module metrics search scenes pipeline)
+  add_test(NAME stability_${module}
+           COMMAND "${SPH_STABILITY_PYTHON}" -B -m unittest -v tests.test_${module}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(stability_${module} PROPERTIES LABELS unit TIMEOUT 600
+                       ENVIRONMENT "${_sph_stability_env}")
+endforeach()
+
+if(TARGET sph)
+  # the studies on the real CPU engine, from scratch; skipped (77) when sph is not built yet
+  set(_sph_stability_ci ${CMAKE_CURRENT_BINARY_DIR}/stability-ci)
+  foreach(study cfl bed impact tension)
+    add_test(NAME stability_study_${study}
+             COMMAND "${SPH_STABILITY_PYTHON}" -B ${CMAKE_CURRENT_SOURCE_DIR}/stability.py
+                     ${study} --sph $<TARGET_FILE:sph> --skip-if-no-sph --fresh
+                     --root ${CMAKE_SOURCE_DIR} --output-root ${_sph_stability_ci}
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(stability_study_${study} PROPERTIES LABELS slow TIMEOUT 1800
+                         SKIP_RETURN_CODE 77
+                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

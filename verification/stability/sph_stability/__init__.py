@@ -1,0 +1,1 @@
+"""verification/stability: the stability stress tests of issue 5, part 3."""

@@ -1,0 +1,153 @@
+"""Running `sph run` and classifying what it left (docs/OUTPUTS.md).
+
+Outcomes of one run:
+  complete   exit 0, summary.json present
+  watchdog   exit 5 (or, for a run found on disk, FAILED saying the simulation became
+             unstable): the engine's watchdog stopped it at a NaN/Inf or a runaway speed
+  failed     any other FAILED / non-zero exit
+  invalid    exit 2 (bad input; nothing run)
+  timeout    killed by this tool's wall-clock limit (SIGINT, then SIGKILL)
+
+A run directory is `<dir>/<label>/`, its scene `<dir>/<label>.yaml` beside it, sph's output
+`<dir>/<label>.log` and its exit status `<dir>/<label>.rc`. A complete run whose scene file is
+the one asked for now is reused; anything else is removed and run again.
+"""
+
+import os
+import shutil
+import signal
+import subprocess
+import time
+
+from . import snapshots
+
+COMPLETE, WATCHDOG, FAILED, INVALID, TIMEOUT, MISSING = (
+    "complete", "watchdog", "failed", "invalid", "timeout", "missing")
+RUN_MARKERS = ("scene.resolved.yaml", "RUNNING", "FAILED", "INTERRUPTED", "summary.json",
+               "timeseries.csv", "timeseries.csv.incomplete")
+WATCHDOG_EXIT = 5
+INVALID_EXIT = 2
+
+
+class RunnerError(RuntimeError):
+    pass
+
+
+def find_sph(explicit=None, root=None):
+    """--sph PATH, $SPH_EXECUTABLE, <root>/build/app/sph, or sph on PATH."""
+    candidates = []
+    if explicit:
+        candidates.append(explicit)
+    elif os.environ.get("SPH_EXECUTABLE"):
+        candidates.append(os.environ["SPH_EXECUTABLE"])
+    else:
+        if root:
+            candidates.append(os.path.join(root, "build", "app", "sph"))
+        on_path = shutil.which("sph")
+        if on_path:
+            candidates.append(on_path)
+    for c in candidates:
+        if os.path.isfile(c) and os.access(c, os.X_OK):
+            return os.path.abspath(c)
+    raise RunnerError("no sph executable: looked for " + (", ".join(candidates) or "nothing") +
+                      " (build it, or pass --sph PATH or set SPH_EXECUTABLE)")
+
+
+class Run:
+    def __init__(self, directory, label):
+        self.label = label
+        self.run_dir = os.path.join(directory, label)
+        self.scene_path = os.path.join(directory, label + ".yaml")
+        self.log_path = os.path.join(directory, label + ".log")
+        self.rc_path = os.path.join(directory, label + ".rc")
+
+
+def _read_rc(run):
+    try:
+        with open(run.rc_path, encoding="utf-8") as f:
+            return int(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def outcome(run):
+    """(outcome, reason) of a run directory as it is on disk."""
+    d = run.run_dir
+    if not os.path.isdir(d):
+        return MISSING, "no run directory"
+    rc = _read_rc(run)
+    failed = snapshots.read_failed(d)
+    if failed is not None:
+        first = failed.splitlines()[0] if failed else ""
+        if rc == WATCHDOG_EXIT or "became unstable" in first:
+            return WATCHDOG, first
+        return FAILED, first
+    if rc == TIMEOUT_RC:
+        return TIMEOUT, "stopped by the wall-clock limit"
+    if rc == INVALID_EXIT:
+        return INVALID, "sph refused the scene"
+    if os.path.isfile(os.path.join(d, "summary.json")) and \
+            not os.path.exists(os.path.join(d, "RUNNING")) and \
+            not os.path.exists(os.path.join(d, "INTERRUPTED")):
+        return COMPLETE, "summary.json present"
+    return FAILED, f"no summary.json (exit status {rc})"
+
+
+TIMEOUT_RC = -9999
+
+
+def _remove(d):
+    if not os.path.isdir(d):
+        return
+    if os.listdir(d) and not any(os.path.exists(os.path.join(d, m)) for m in RUN_MARKERS):
+        raise RunnerError(f"{d}: not removed: it is not a run directory")
+    shutil.rmtree(d)
+
+
+def ensure(sph, run, scene_text, threads=None, timeout_s=None, fresh=False, log=print):
+    """Runs `sph run` for the scene unless a finished run of exactly this scene is there
+    (complete or watchdog: both are results); returns (outcome, reason, wall seconds of this
+    invocation or None when reused)."""
+    same = False
+    if os.path.isfile(run.scene_path):
+        with open(run.scene_path, encoding="utf-8") as f:
+            same = f.read() == scene_text
+    if same and not fresh:
+        state, why = outcome(run)
+        if state in (COMPLETE, WATCHDOG):
+            log(f"  {run.label}: {state} (reused: {why})")
+            return state, why, None
+    _remove(run.run_dir)
+    os.makedirs(os.path.dirname(run.scene_path), exist_ok=True)
+    with open(run.scene_path, "w", encoding="utf-8") as f:
+        f.write(scene_text)
+    cmd = [sph, "run", run.scene_path, "-o", run.run_dir, "--engine", "cpu", "-q"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    log("  $ " + " ".join(cmd))
+    t0 = time.monotonic()
+    with open(run.log_path, "w", encoding="utf-8") as f:
+        f.write("$ " + " ".join(cmd) + "\n")
+        f.flush()
+        p = subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT)
+        try:
+            rc = p.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            f.write(f"\nstability.py: timeout after {timeout_s} s\n")
+            p.send_signal(signal.SIGINT)
+            try:
+                p.wait(timeout=120)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+            rc = TIMEOUT_RC
+        except KeyboardInterrupt:
+            p.send_signal(signal.SIGINT)
+            p.wait()
+            raise
+    wall = time.monotonic() - t0
+    with open(run.rc_path, "w", encoding="utf-8") as f:
+        f.write(f"{rc}\n")
+    state, why = outcome(run)
+    log(f"    {state} in {wall:.1f} s (exit status {rc}){'' if state == COMPLETE else ': ' + why}")
+    return state, why, wall
