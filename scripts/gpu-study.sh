@@ -40,7 +40,9 @@ cmake --build "$build" -j "$(nproc)" --target sph > "$logdir/build.log" 2>&1 || 
 log "study $study, commit $commit, sph built at $(elapsed) s"
 name=$("$py" -c "import yaml,sys; print(yaml.safe_load(open(sys.argv[1]))['name'])" "$study")
 root=$("$py" -c "import yaml,sys; print(yaml.safe_load(open(sys.argv[1]))['output_root'])" "$study")
-mkdir -p "$root/gpu-study" && cp -r "$logdir"/. "$root/gpu-study/" && logdir=$root/gpu-study
+# Logs of earlier calls on a still-warm machine are kept: the summary is appended to.
+mkdir -p "$root/gpu-study" && cat "$logdir/summary.txt" >> "$root/gpu-study/summary.txt" &&
+  cp "$logdir/build.log" "$root/gpu-study/" && logdir=$root/gpu-study
 cases=("$@")
 if [[ ${#cases[@]} -eq 0 ]]; then
   mapfile -t cases < <("$py" -c "import yaml,sys; [print(c['name']) for c in yaml.safe_load(open(sys.argv[1]))['cases']]" "$study")

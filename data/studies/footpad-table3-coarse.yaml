@@ -1,9 +1,10 @@
 # The footpad study of data/studies/footpad-table3.yaml on the paper's beds at 2.5x the paper's
 # spacing (dp = 5 mm; the hemisphere drop at 4 mm): the seven Table 3 cases, the hemisphere drop
 # and the plate sinkage of the Bekker fit (data/scenes/validation/coarse-*.yaml,
-# plate-sinkage-coarse.yaml), sized so that the whole study runs in one device command on one
-# H100 (scripts/gpu-study.sh). Not converged: a first full-chain look at the paper's cases on the
-# paper's beds, whose floors are deep enough not to reflect the impact wave under the pad.
+# plate-sinkage-coarse.yaml), sized for one device command (scripts/gpu-study.sh; measured on one
+# H200: 6.5 min of runs, 36-38 s per footpad case). Not converged: a first full-chain look at
+# the paper's cases on the paper's beds, whose floors are deep enough not to reflect the impact
+# wave under the pad. Results: validation/results/footpad-table3-coarse/.
 #   /usr/bin/python3 validation/study/run_study.py data/studies/footpad-table3-coarse.yaml
 #   /usr/bin/python3 validation/report/make_report.py data/studies/footpad-table3-coarse.yaml
 name: footpad-table3-coarse
