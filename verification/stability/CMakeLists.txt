@@ -40,11 +40,14 @@ endforeach()
 
 if(TARGET sph)
   # the studies on the real CPU engine, from scratch; skipped (77) when sph is not built yet
+  # (the CI sweep runs the short 4 m/s scene only; `stability.py cfl` adds the 16 m/s one)
   set(_sph_stability_ci ${CMAKE_CURRENT_BINARY_DIR}/stability-ci)
+  set(_sph_stability_args_cfl --scene data/scenes/stability/cfl-impact.yaml)
   foreach(study cfl bed impact tension)
     add_test(NAME stability_study_${study}
              COMMAND "${SPH_STABILITY_PYTHON}" -B ${CMAKE_CURRENT_SOURCE_DIR}/stability.py
-                     ${study} --sph $<TARGET_FILE:sph> --skip-if-no-sph --fresh
+                     ${study} ${_sph_stability_args_${study}} --sph $<TARGET_FILE:sph>
+                     --skip-if-no-sph --fresh
                      --root ${CMAKE_SOURCE_DIR} --output-root ${_sph_stability_ci}
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(stability_study_${study} PROPERTIES LABELS slow TIMEOUT 1800

@@ -9,22 +9,27 @@ ENERGY_BALANCE: summary.json energy.balance_error_relative (the largest |E(t) - 
   energy is no longer a faithful one, and an instability (energy growing exponentially) goes
   far past it within a few steps.
 
-DISORDER: RMS of the non-affine disorder D_i (metrics.py) over the soil away from the bodies
-  (reference horizontal distance from every body's axis > its radius + 2h), on the final
-  snapshot against the initial one. 0.15: for independent Gaussian jitter of s per coordinate
+DISORDER: the time step's particle disorder in the CFL sweep: the RMS of the non-affine
+  disorder D_i (metrics.py) of a run's final arrangement against the final arrangement of the
+  reference run (the same scene at half the smallest CFL number of the ladder), over the soil
+  away from the bodies (reference horizontal distance from every body's axis > its radius +
+  2h). The disorder against the initial lattice is not the measure: in the small confined test
+  beds the whole bed yields (equivalent plastic strain 4-10 % far from the pad) and that
+  disorder is physical and the same at every CFL number (0.148-0.154 from C = 0.0375 to 1,
+  measured; README.md). 0.15: for independent Gaussian jitter of s per coordinate
   D = sqrt(6 - 9/n) s/dp (n = 18 in the bulk); at the default h/dp = 1.7 the kernel sum
-  sum_j V_j W_ij of a perfect lattice is 1.0154 (a 1.5 % zeroth-order error), and jitter of
-  s = 0.065 dp (D = 0.15) makes the kernel sum fluctuate by as much (1.5 % RMS; computed by
-  tests/test_metrics.py on a lattice). Below the bound the particle noise is smaller than the
-  discretisation's own consistency error on a perfect lattice; above it the noise dominates
-  the SPH sums.
+  sum_j V_j W_ij of a perfect lattice is 1.0154 (a 1.5 % zeroth-order error), and the jitter
+  that gives D = 0.15 makes the kernel sum fluctuate by less than that, the one that gives
+  D = 0.2 by more (tests/test_metrics.py computes both on a lattice). Below the bound the noise
+  a time step adds is smaller than the discretisation's own consistency error on a perfect
+  lattice; above it that noise dominates the SPH sums.
 
 SURFACE_DRIFT_DP: the settled bed's top layer moves less than dp/10 (max |z - z0| over the
   top-layer soil particles and over the run), the issue's bound.
 
 SETTLED_SPEED: the settled bed's largest soil speed at any output row stays below
   (dp/10) / T, T the run's physical time: the speed that, sustained over the run, would by
-  itself carry a particle out of the drift band (1 mm/s for dp = 10 mm over 1 s).
+  itself carry a particle out of the drift band (2 mm/s for dp = 20 mm over 1 s).
 
 TENSION: artificial stress on (epsilon 0.3, the paper's) against off (0) in the same tension
   scene: the run with artificial stress must have fewer clumped particles (nearest neighbour

@@ -48,6 +48,9 @@ def parser():
                         "the loader's limit are dropped and the limit is added")
     p.add_argument("--tolerance", type=float, default=studies.DEFAULT_CFL_TOLERANCE,
                    help="cfl: bisection stops when the bracket is narrower (default %(default)s)")
+    p.add_argument("--reference-cfl", type=float, default=None,
+                   help="cfl: the reference run's CFL number (default: half the smallest "
+                        "ladder value)")
     p.add_argument("--integrator", action="append", default=None,
                    help="cfl: only these integrators (default: every value the loader allows)")
     p.add_argument("--min-stable-cfl", type=float, default=0.2,
@@ -79,7 +82,8 @@ def main(argv=None):
         try:
             if cmd == "cfl":
                 res = studies.cfl(ctx, args.scene, ladder=args.ladder, tolerance=args.tolerance,
-                                  integrators=args.integrator, min_expected=args.min_stable_cfl)
+                                  integrators=args.integrator, min_expected=args.min_stable_cfl,
+                                  reference_cfl=args.reference_cfl)
             elif cmd == "bed":
                 res = studies.bed(ctx, args.scene[0] if args.scene else None)
             elif cmd == "impact":

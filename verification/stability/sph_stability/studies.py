@@ -15,7 +15,8 @@ from . import bounds, evaluate, metrics, runner, scenes, search, snapshots
 
 REPO_SCENES = os.path.join("data", "scenes", "stability")
 DEFAULT_SCENES = {
-    "cfl": [os.path.join(REPO_SCENES, "cfl-impact.yaml")],
+    "cfl": [os.path.join(REPO_SCENES, "cfl-impact.yaml"),
+            os.path.join(REPO_SCENES, "impact-v16-m1.5.yaml")],
     "bed": [os.path.join(REPO_SCENES, "settled-bed.yaml")],
     "impact": [os.path.join(REPO_SCENES, "impact-v16-m1.5.yaml"),
                os.path.join(REPO_SCENES, "impact-v2-m10.yaml"),
