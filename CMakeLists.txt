@@ -24,6 +24,21 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GSL)   # optional: used only by analytic verification tools
 
+# MPI domain decomposition (distributed/): on by default where MPI's C++ bindings are found, so
+# that a machine without MPI still builds everything else.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  set(SPH_MPI_DEFAULT ON)
+else()
+  set(SPH_MPI_DEFAULT OFF)
+endif()
+option(SPH_WITH_MPI "Build the MPI domain decomposition (distributed/, sph-mpi)" ${SPH_MPI_DEFAULT})
+if(SPH_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "SPH_WITH_MPI=ON but MPI (C++) was not found: install libopenmpi-dev openmpi-bin "
+                      "(scripts/install-deps.sh) or configure with -DSPH_WITH_MPI=OFF")
+endif()
+message(STATUS "footpad-sph: MPI domain decomposition (SPH_WITH_MPI): ${SPH_WITH_MPI}")
+
 set(SPH_CUDA_AVAILABLE OFF)
 message(STATUS "footpad-sph: checking for CUDA (SPH_ENABLE_CUDA=${SPH_ENABLE_CUDA})")
 if(SPH_ENABLE_CUDA)
@@ -62,6 +77,15 @@ if(SPH_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(verification)
+endif()
+# After the tests' set-up: distributed/ registers its own (mpirun) tests.
+if(SPH_WITH_MPI)
+  add_subdirectory(distributed)
+elseif(SPH_BUILD_TESTS)
+  # Shown as skipped, with the reason, where the decomposition is not built.
+  add_test(NAME distributed_not_built COMMAND sh -c
+           "echo 'skipped: the MPI domain decomposition is not built (SPH_WITH_MPI=OFF: MPI not found or turned off)'; exit 77")
+  set_tests_properties(distributed_not_built PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()
 if(SPH_BUILD_VALIDATION)
   add_subdirectory(validation)

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-h5py python3-matplotlib python3-yaml
 )
 if [[ "${1:-}" == "--with-paraview" ]]; then

@@ -1,0 +1,32 @@
+# MPI tests: each executable runs under mpirun with a given number of ranks (one ctest test per
+# rank count). OpenMPI refuses to run as root (CI may) and more ranks than cores unless told:
+# the environment below allows both (other MPIs ignore these variables).
+set(SPH_MPI_TEST_ENV
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  OMP_NUM_THREADS=1)
+
+# sph_add_mpi_test(NAME LABEL RANKS "1;2" SOURCES ... LIBS ...)
+function(sph_add_mpi_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "RANKS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_gtest_main.cpp)
+  target_link_libraries(${name} PRIVATE sph_distributed ${T_LIBS} GTest::gtest)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/verification/support)
+  target_compile_definitions(${name} PRIVATE SPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  sph_warnings(${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  foreach(np ${T_RANKS})
+    if(MPIEXEC_EXECUTABLE)
+      add_test(NAME ${name}_np${np}
+               COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${MPIEXEC_PREFLAGS}
+                       $<TARGET_FILE:${name}> ${MPIEXEC_POSTFLAGS})
+    else()
+      add_test(NAME ${name}_np${np} COMMAND sh -c "echo 'skipped: no mpiexec found when configuring'; exit 77")
+    endif()
+    set_tests_properties(${name}_np${np} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+                         ENVIRONMENT "${SPH_MPI_TEST_ENV}" SKIP_RETURN_CODE 77 PROCESSORS ${np})
+  endforeach()
+endfunction()
+
+sph_add_mpi_test(test_distributed_unit LABEL unit RANKS "1;2;3" SOURCES test_collectives.cpp)
