@@ -52,15 +52,24 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
   h_ = scene_.smoothing_length_m();
   brute_force_ = scene_.numerics.neighbour_search == NeighbourSearch::brute_force;
   max_speed_ = resolved_runaway_speed(scene_);
-  // The watchdog's test of the initial state, before any pass could spread a bad value.
-  if (!particles_are_sane(p_, max_speed_)) report_instability(p_, bodies_, scene_, 0, 0.0);
   const std::size_t n = p_.size();
+  owned_ = n;
+  // The watchdog's test of the initial state, before any pass could spread a bad value.
+  if (options_.domain) {
+    double bad = particles_are_sane(p_, max_speed_) ? 0.0 : 1.0;
+    global_max(&bad, 1);
+    if (bad > 0) fail_unstable();
+    global_count_ = options_.domain->global_particle_count(n);
+  } else if (!particles_are_sane(p_, max_speed_)) {
+    report_instability(p_, bodies_, scene_, 0, 0.0);
+  }
   for (auto* v : {&ax_, &ay_, &az_, &rxx_, &ryy_, &rzz_, &rxy_, &ryz_, &rxz_, &sound_speed_, &density_next_})
     v->assign(n, 0.0);
   const double c0 = p_wave_speed(material_, scene_.material.density_kg_m3);
   std::fill(sound_speed_.begin(), sound_speed_.end(), c0);
   for (std::size_t i = 0; i < n; ++i)
     if (is_kind(p_.kind[i], ParticleKind::soil)) soil_mass_ += p_.mass[i];
+  global_sum(&soil_mass_, 1);
 
   const double z_surface = bed_surface_z(scene_);
   for (const BodyParams& b : scene_.bodies) {
@@ -72,15 +81,29 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
   // Initial state: the stress returned to the yield surface if it is inadmissible (as the GPU
   // engine's first zero-length constitutive pass does), R and c from it, a^0 from a first
   // momentum pass.
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < owned_; ++i) {
     const Sym3<double> s = return_to_yield_surface(
         Sym3<double>{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]}, material_);
     p_.sxx[i] = s.xx; p_.syy[i] = s.yy; p_.szz[i] = s.zz; p_.sxy[i] = s.xy; p_.syz[i] = s.yz; p_.sxz[i] = s.xz;
     const Sym3<double> r = artificial_stress(s, p_.density[i], scene_.numerics.artificial_stress_epsilon);
     rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
   }
+  refresh_ghosts(HaloStage::momentum);
   pass_momentum();
   reduce_body_forces();
+}
+
+void CpuEngine::resize_particles(std::size_t n, std::size_t owned) {
+  for_each_particle_field([n](const char*, auto& v) { v.resize(n); });
+  density_next_.resize(n);
+  owned_ = owned;
+}
+
+void CpuEngine::fail_unstable() {
+  if (!options_.domain) report_instability(p_, bodies_, scene_, step_, time_);
+  ParticleSet owned = p_;
+  owned.resize(owned_);  // the ghosts are other subdomains' to report
+  throw SimulationUnstable(options_.domain->agree_on_instability(find_instability(owned, bodies_, scene_, step_, time_)));
 }
 
 CpuEngine::~CpuEngine() = default;
@@ -103,7 +126,7 @@ void CpuEngine::hold_bodies() {
 
 void CpuEngine::compute_time_step() {
   // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
-  const std::size_t n = p_.size();
+  const std::size_t n = owned_;
   double vmax2 = 0, amax2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
   for (std::size_t i = 0; i < n; ++i) {
@@ -111,6 +134,12 @@ void CpuEngine::compute_time_step() {
     vmax2 = std::max(vmax2, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
     if (is_kind(p_.kind[i], ParticleKind::soil))
       amax2 = std::max(amax2, ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
+  }
+  if (options_.domain) {
+    double m[2] = {vmax2, amax2};
+    global_max(m, 2);
+    vmax2 = m[0];
+    amax2 = m[1];
   }
   const double g = scene_.numerics.gravity_m_s2;
   for (const HostRigidBody& b : bodies_) {
@@ -124,7 +153,7 @@ void CpuEngine::compute_time_step() {
 }
 
 void CpuEngine::kick(double half_dt, bool closing) {
-  const std::size_t n = p_.size();
+  const std::size_t n = owned_;
   const double damping = settling_ ? std::exp(-scene_.initial_state.settling_damping_per_s * half_dt) : 1.0;
   const double max_speed2 = max_speed_ * max_speed_;
   // sums: kinetic energy removed by the damping; soil particles failing the watchdog (closing kick)
@@ -142,6 +171,7 @@ void CpuEngine::kick(double half_dt, bool closing) {
       if (closing && !(speed_is_sane(vx, vy, vz, max_speed2) && finite3(p_.x[i], p_.y[i], p_.z[i]))) out[1] += 1.0;
     }
   });
+  global_sum(sums, 2);
   accumulated_.damping_removed += sums[0];
   unstable_ += sums[1];
   const Vec3<double> gravity{0.0, 0.0, -scene_.numerics.gravity_m_s2};
@@ -156,7 +186,7 @@ void CpuEngine::kick(double half_dt, bool closing) {
 }
 
 void CpuEngine::drift(double dt) {
-  const std::size_t n = p_.size();
+  const std::size_t n = owned_;  // ghosts get their positions from their owners
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
@@ -186,18 +216,23 @@ void CpuEngine::update_body_particles() {
 void CpuEngine::ensure_neighbours() {
   // Valid while no particle has moved more than skin/2 since the build.
   const double half_skin = 0.5 * options_.skin_ratio * dp_;
-  const std::size_t n = p_.size();
+  const std::size_t n = owned_;
   double max_d2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2)
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = p_.x[i] - x_built_[i], dy = p_.y[i] - y_built_[i], dz = p_.z[i] - z_built_[i];
     max_d2 = std::max(max_d2, dx * dx + dy * dy + dz * dz);
   }
+  global_max(&max_d2, 1);  // every subdomain rebuilds at the same step
   if (max_d2 > half_skin * half_skin) rebuild_neighbours();
 }
 
 void CpuEngine::rebuild_neighbours() {
   const double radius = 2.0 * h_ + options_.skin_ratio * dp_;
+  if (options_.domain) {
+    resize_particles(owned_, owned_);  // the ghosts go; migrate() may change owned_
+    options_.domain->migrate(*this);
+  }
   if (options_.sort_particles && !brute_force_) {
     const PositionArrays pos{p_.x.data(), p_.y.data(), p_.z.data(), p_.size()};
     const std::vector<std::uint32_t> order = spatial_order(pos, CellGrid::covering(pos, radius));
@@ -209,6 +244,7 @@ void CpuEngine::rebuild_neighbours() {
     apply(ax_); apply(ay_); apply(az_); apply(rxx_); apply(ryy_); apply(rzz_);
     apply(rxy_); apply(ryz_); apply(rxz_); apply(sound_speed_);
   }
+  if (options_.domain) options_.domain->build_halo(*this);
   x_built_ = p_.x;
   y_built_ = p_.y;
   z_built_ = p_.z;
@@ -220,17 +256,18 @@ void CpuEngine::build_list_from_built_positions() {
   // Deterministic in (x_built_, the current order): cells from the bounding box, each particle's
   // neighbours sorted by index. restore_state() relies on it.
   const double radius = 2.0 * h_ + options_.skin_ratio * dp_;
+  // Lists for the owned particles (all of them without a domain), over owned and ghosts.
   const PositionArrays pos{x_built_.data(), y_built_.data(), z_built_.data(), p_.size()};
   if (brute_force_)
-    neighbours_.build_brute_force(pos, radius);
+    neighbours_.build_brute_force(pos, radius, owned_);
   else
-    neighbours_.build_cell_list(pos, radius);
+    neighbours_.build_cell_list(pos, radius, owned_);
 }
 
 void CpuEngine::reduce_body_forces() {
   // F = sum_k m_k a_k over the body's particles (Eqs. 30-31), torque about R0 (Eq. 28).
   const std::size_t nb = bodies_.size();
-  const std::size_t n = p_.size();
+  const std::size_t n = owned_;
   std::vector<double> sums(nb * 6 + 3, 0.0);  // per body F, tau; then the wall force
   ordered_block_sums(n, sums.size(), false, block_partials_, sums.data(),
                      [&](std::size_t first, std::size_t last, double* s) {
@@ -248,6 +285,7 @@ void CpuEngine::reduce_body_forces() {
                          }
                        }
                      });
+  global_sum(sums.data(), sums.size());
   for (std::size_t b = 0; b < nb; ++b) {
     bodies_[b].force = {sums[6 * b], sums[6 * b + 1], sums[6 * b + 2]};
     bodies_[b].torque = {sums[6 * b + 3], sums[6 * b + 4], sums[6 * b + 5]};
@@ -264,9 +302,11 @@ void CpuEngine::step() {
   kick(0.5 * dt, false);
   drift(0.5 * dt);
   ensure_neighbours();
+  refresh_ghosts(HaloStage::velocity_gradient);
   pass_velocity_gradient(dt);
   drift(0.5 * dt);
   ensure_neighbours();
+  refresh_ghosts(HaloStage::momentum);
   pass_momentum();
   reduce_body_forces();
   kick(0.5 * dt, true);
@@ -275,7 +315,7 @@ void CpuEngine::step() {
   accumulated_.artificial_stress_work += 0.5 * dt * (as_before + as_power_total_);
   time_ += dt;
   ++step_;
-  if (unstable_ > 0 || !bodies_are_sane(bodies_, max_speed_)) report_instability(p_, bodies_, scene_, step_, time_);
+  if (unstable_ > 0 || !bodies_are_sane(bodies_, max_speed_)) fail_unstable();
 }
 
 StepDiagnostics CpuEngine::diagnostics() {
@@ -284,7 +324,7 @@ StepDiagnostics CpuEngine::diagnostics() {
   d.time_s = time_;
   d.dt_s = dt_;
   const double g = scene_.numerics.gravity_m_s2;
-  const std::size_t n = p_.size();
+  const std::size_t n = owned_;
   double vmax2 = 0;
   // sums: kinetic, gravitational, elastic energy, momentum x y z; particles failing the watchdog
   // (only a state no step has checked yet can hold one: the initial state)
@@ -310,7 +350,9 @@ StepDiagnostics CpuEngine::diagnostics() {
 #pragma omp critical(cpu_engine_vmax)
     vmax2 = std::max(vmax2, local_vmax2);
   });
-  if (sums[6] > 0 || !bodies_are_sane(bodies_, max_speed_)) report_instability(p_, bodies_, scene_, step_, time_);
+  global_sum(sums, 7);
+  global_max(&vmax2, 1);
+  if (sums[6] > 0 || !bodies_are_sane(bodies_, max_speed_)) fail_unstable();
   d.energy = accumulated_;
   d.energy.kinetic_soil = sums[0];
   d.energy.gravitational = sums[1];
@@ -329,23 +371,15 @@ std::vector<BodyDiagnostics> CpuEngine::body_diagnostics() {
   return out;
 }
 
-void CpuEngine::copy_particles(ParticleSet& out) { out = p_; }
-
-namespace {
-
-/// Every array of a ParticleSet with its checkpoint name (the order does not matter).
-template <class Set, class F>
-void for_each_particle_array(Set& p, F&& f) {
-  f("x", p.x); f("y", p.y); f("z", p.z); f("vx", p.vx); f("vy", p.vy); f("vz", p.vz);
-  f("mass", p.mass); f("density", p.density);
-  f("sxx", p.sxx); f("syy", p.syy); f("szz", p.szz); f("sxy", p.sxy); f("syz", p.syz); f("sxz", p.sxz);
-  f("plastic_strain", p.plastic_strain); f("kind", p.kind); f("body_id", p.body_id); f("id", p.id);
-  f("body_rx", p.body_rx); f("body_ry", p.body_ry); f("body_rz", p.body_rz);
+void CpuEngine::copy_particles(ParticleSet& out) {
+  out = p_;
+  out.resize(owned_);  // with a domain, the owned particles only: each appears in one subdomain's output
 }
 
-}  // namespace
-
 void CpuEngine::save_state(EngineState& out) {
+  if (options_.domain)
+    throw std::runtime_error("the CPU engine cannot save the state of one subdomain of a decomposed run "
+                             "(checkpoints of distributed runs are not implemented)");
   out = EngineState{};
   out.engine = name();
   out.precision = precision();
@@ -360,7 +394,7 @@ void CpuEngine::save_state(EngineState& out) {
   out.wall_impulse = wall_impulse_;
   out.gravity_impulse = gravity_impulse_;
   StateRecord& r = out.data;
-  for_each_particle_array(p_, [&r](const char* name, const auto& v) { r.set_array(name, v); });
+  for_each_set_field(p_, [&r](const char* name, const auto& v) { r.set_array(name, v); });
   r.set_array("ax", ax_);
   r.set_array("ay", ay_);
   r.set_array("az", az_);
@@ -377,6 +411,9 @@ void CpuEngine::save_state(EngineState& out) {
 }
 
 void CpuEngine::restore_state(const EngineState& s) {
+  if (options_.domain)
+    throw std::runtime_error("the CPU engine cannot restore one subdomain of a decomposed run "
+                             "(checkpoints of distributed runs are not implemented)");
   const std::size_t n = p_.size();
   require_compatible(s, name(), precision(), n, bodies_.size());
   const StateRecord& r = s.data;
@@ -389,7 +426,7 @@ void CpuEngine::restore_state(const EngineState& s) {
   // Read everything before changing anything: a bad state leaves the engine as it was.
   ParticleSet p;
   p.resize(n);
-  for_each_particle_array(p, [&](const char* name, auto& v) { r.get_array(name, v.data(), n); });
+  for_each_set_field(p, [&](const char* name, auto& v) { r.get_array(name, v.data(), n); });
   std::vector<double> a[3], built[3];
   const char* a_names[3] = {"ax", "ay", "az"};
   const char* built_names[3] = {"x_built", "y_built", "z_built"};

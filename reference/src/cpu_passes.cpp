@@ -22,16 +22,18 @@ inline bool is_kind(std::uint8_t k, ParticleKind kind) { return k == static_cast
 void CpuEngine::pass_velocity_gradient(double dt) {
   const double constrained_modulus = material_.bulk_modulus + 4.0 * material_.shear_modulus / 3.0;
   const double eps_as = scene_.numerics.artificial_stress_epsilon;
-  const std::size_t n = p_.size();
+  const std::size_t n = p_.size();  // owned and ghosts: the neighbours
+  const std::size_t owned = owned_; // the particles updated here
   double sums[2] = {0, 0};  // plastic work; particles failing the watchdog (stress, density)
   std::vector<KinematicRecord>& records = kinematic_records_;
   records.resize(n);
+  density_next_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
     records[i] = {{p_.x[i], p_.y[i], p_.z[i]}, {p_.vx[i], p_.vy[i], p_.vz[i]}, p_.mass[i], p_.density[i]};
   with_kernel(scene_.numerics.kernel, h_, [&](auto kernel) {
     const double support2 = kernel.support_radius() * kernel.support_radius();
-    ordered_block_sums(n, 2, true, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
+    ordered_block_sums(owned, 2, true, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
     for (std::size_t i = first; i < last; ++i) {
       const KinematicRecord ri = records[i];
       Mat3<double> velocity_gradient;
@@ -60,13 +62,15 @@ void CpuEngine::pass_velocity_gradient(double dt) {
     }
     });
   });
-  p_.density.swap(density_next_);
+  p_.density.swap(density_next_);  // ghost densities are stale until the next refresh
+  global_sum(sums, 2);
   accumulated_.plastic_dissipated += sums[0];
   unstable_ += sums[1];
 }
 
 void CpuEngine::pass_momentum() {
-  const std::size_t n = p_.size();
+  const std::size_t n = p_.size();  // owned and ghosts: the neighbours
+  const std::size_t owned = owned_; // the particles accelerated here
   const double g = scene_.numerics.gravity_m_s2;
   const bool walls = options_.track_wall_reaction;
   double totals[2] = {0, 0};  // viscous power, artificial-stress power
@@ -95,7 +99,7 @@ void CpuEngine::pass_momentum() {
       r.tensile = rxx_[k] != 0.0 || ryy_[k] != 0.0 || rzz_[k] != 0.0 || rxy_[k] != 0.0 || ryz_[k] != 0.0 ||
                   rxz_[k] != 0.0;
     }
-    ordered_block_sums(n, 2, true, block_partials_, totals, [&](std::size_t first, std::size_t last, double* out) {
+    ordered_block_sums(owned, 2, true, block_partials_, totals, [&](std::size_t first, std::size_t last, double* out) {
     for (std::size_t i = first; i < last; ++i) {
       const MomentumRecord& ri = records[i];
       const std::uint8_t ki = ri.kind;
@@ -133,6 +137,7 @@ void CpuEngine::pass_momentum() {
     }
     });
   });
+  global_sum(totals, 2);
   viscous_power_total_ = -totals[0];  // dissipated = -(work done on particles)
   as_power_total_ = -totals[1];
 }

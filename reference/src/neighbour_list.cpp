@@ -54,11 +54,12 @@ std::vector<std::uint32_t> spatial_order(const PositionArrays& p, const CellGrid
   return order;
 }
 
-void NeighbourList::build_cell_list(const PositionArrays& p, double radius) {
+void NeighbourList::build_cell_list(const PositionArrays& p, double radius, std::size_t rows) {
   if (p.count >= 0xFFFFFFFFu) throw std::runtime_error("neighbour list: more than 2^32-1 particles");
   radius_ = radius;
   const CellGrid grid = CellGrid::covering(p, radius);
   const std::size_t n = p.count, ncell = grid.cell_count();
+  const std::size_t m = std::min(rows, n);  // particles that get a list
   // Counting sort of particle indices by cell.
   std::vector<std::size_t> cell(n);
 #pragma omp parallel for schedule(static)
@@ -91,17 +92,17 @@ void NeighbourList::build_cell_list(const PositionArrays& p, double radius) {
         }
       }
   };
-  offsets_.assign(n + 1, 0);
+  offsets_.assign(m + 1, 0);
 #pragma omp parallel for schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < m; ++i) {
     std::size_t c = 0;
     visit(i, [&c](std::uint32_t) { ++c; });
     offsets_[i + 1] = c;
   }
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  indices_.resize(offsets_[n]);
+  for (std::size_t i = 0; i < m; ++i) offsets_[i + 1] += offsets_[i];
+  indices_.resize(offsets_[m]);
 #pragma omp parallel for schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < m; ++i) {
     std::size_t k = offsets_[i];
     visit(i, [&](std::uint32_t j) { indices_[k++] = j; });
     std::sort(indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]),
@@ -109,22 +110,23 @@ void NeighbourList::build_cell_list(const PositionArrays& p, double radius) {
   }
 }
 
-void NeighbourList::build_brute_force(const PositionArrays& p, double radius) {
+void NeighbourList::build_brute_force(const PositionArrays& p, double radius, std::size_t rows) {
   radius_ = radius;
   const std::size_t n = p.count;
+  const std::size_t m = std::min(rows, n);
   const double r2max = radius * radius;
-  std::vector<std::vector<std::uint32_t>> lists(n);
+  std::vector<std::vector<std::uint32_t>> lists(m);
 #pragma omp parallel for schedule(dynamic, 64)
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < m; ++i)
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i) continue;
       const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
       if (dx * dx + dy * dy + dz * dz < r2max) lists[i].push_back(static_cast<std::uint32_t>(j));
     }
-  offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + lists[i].size();
+  offsets_.assign(m + 1, 0);
+  for (std::size_t i = 0; i < m; ++i) offsets_[i + 1] = offsets_[i] + lists[i].size();
   indices_.clear();
-  indices_.reserve(offsets_[n]);
+  indices_.reserve(offsets_[m]);
   for (auto& l : lists) indices_.insert(indices_.end(), l.begin(), l.end());
 }
 

@@ -97,8 +97,8 @@ bool particles_are_sane(const ParticleSet& p, double max_speed) {
   return true;
 }
 
-void report_instability(const ParticleSet& p, const std::vector<HostRigidBody>& bodies, const Scene& scene,
-                        std::int64_t step, double time_s) {
+InstabilityReport find_instability(const ParticleSet& p, const std::vector<HostRigidBody>& bodies, const Scene& scene,
+                                   std::int64_t step, double time_s) {
   const double max_speed = resolved_runaway_speed(scene);
   InstabilityReport r;
   r.step = step;
@@ -132,10 +132,16 @@ void report_instability(const ParticleSet& p, const std::vector<HostRigidBody>& 
     r.position = {p.x[first], p.y[first], p.z[first]};
     r.velocity = {p.vx[first], p.vy[first], p.vz[first]};
     r.problem = particle_problem(p, first, max_speed);
+    r.problem_order = first_rank;
   }
+  r.message = describe_instability(r);
+  return r;
+}
+
+std::string describe_instability(const InstabilityReport& r) {
   std::ostringstream m;
   m.precision(9);
-  m << "the simulation became unstable at step " << step << " (run time " << time_s << " s): ";
+  m << "the simulation became unstable at step " << r.step << " (run time " << r.time_s << " s): ";
   if (r.subject.empty()) {
     m << "the engine flagged a particle whose state the host scan no longer sees as bad";
   } else {
@@ -146,8 +152,12 @@ void report_instability(const ParticleSet& p, const std::vector<HostRigidBody>& 
     << " the checks. Reduce numerics.cfl_number or numerics.force_time_step_factor";
   if (r.problem.find("runaway bound") != std::string::npos)
     m << " (or, if such speeds are physical here, raise run.runaway_speed_m_s)";
-  r.message = m.str();
-  throw SimulationUnstable(std::move(r));
+  return m.str();
+}
+
+void report_instability(const ParticleSet& p, const std::vector<HostRigidBody>& bodies, const Scene& scene,
+                        std::int64_t step, double time_s) {
+  throw SimulationUnstable(find_instability(p, bodies, scene, step, time_s));
 }
 
 }  // namespace sph

@@ -33,7 +33,10 @@ struct InstabilityReport {
   Vec3<double> position, velocity;   ///< of the particle or the body's centre of mass
   std::string problem;               ///< e.g. "its velocity is not finite"
   std::size_t bad_particles = 0;     ///< how many particles fail the checks
-  std::string message;               ///< the whole sentence (describe())
+  /// What is wrong with the particle named: 0 position, 1 velocity, 2 stress, 3 density, 4
+  /// speed (the worst first, as the scan chooses), 5 none (a body, or nothing found).
+  int problem_order = 5;
+  std::string message;               ///< the whole sentence (describe_instability())
 };
 
 class SimulationUnstable : public std::runtime_error {
@@ -58,5 +61,13 @@ bool particles_are_sane(const ParticleSet& particles, double max_speed);
 /// none, the report says the engine flagged an unnamed particle.
 [[noreturn]] void report_instability(const ParticleSet& particles, const std::vector<HostRigidBody>& bodies,
                                      const Scene& scene, std::int64_t step, double time_s);
+
+/// The scan of report_instability() without the throw (for a decomposed run, whose subdomains
+/// each scan their own particles and then agree on the one to name).
+InstabilityReport find_instability(const ParticleSet& particles, const std::vector<HostRigidBody>& bodies,
+                                   const Scene& scene, std::int64_t step, double time_s);
+
+/// The report's sentence (InstabilityReport::message) from its other fields.
+std::string describe_instability(const InstabilityReport& report);
 
 }  // namespace sph

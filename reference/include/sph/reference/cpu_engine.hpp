@@ -22,6 +22,13 @@
 // order (src/block_sums.hpp), max reductions are exact, the neighbour lists are sorted, so the
 // state after a step depends on the state before it only, not on the thread count or schedule.
 // That is what makes a run restored from save_state() bit-identical to the uninterrupted one.
+//
+// Subdomains (cpu_domain.hpp): with CpuEngineOptions::domain set, the engine is one subdomain of
+// a decomposed bed: its arrays hold the owned particles first and read-only ghosts after them;
+// every loop that integrates or sums runs over the owned ones, the sums and maxima go through
+// the domain, the domain migrates particles and rebuilds the ghosts at each neighbour-list build
+// and refreshes the ghosts before each pass. Without a domain (the default) owned == all
+// particles and the engine does exactly what it did before the hooks existed.
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +37,7 @@
 #include "sph/physics/pair_terms.hpp"
 #include "sph/physics/rigid_body.hpp"
 #include "sph/bodies/host_rigid_body.hpp"
+#include "sph/reference/cpu_domain.hpp"
 #include "sph/reference/neighbour_list.hpp"
 #include "sph/run/engine.hpp"
 #include "sph/scene/scene.hpp"
@@ -41,6 +49,8 @@ struct CpuEngineOptions {
   double skin_ratio = 0.3;            ///< Verlet skin in dp
   bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
   bool sort_particles = true;         ///< reorder particles by cell at each list rebuild
+  /// Run as one subdomain of a decomposed bed (not owned; must outlive the engine). nullptr: alone.
+  CpuDomain* domain = nullptr;
 };
 
 /// What pass A reads of a neighbour, packed in one cache line.
@@ -82,7 +92,8 @@ class CpuEngine final : public Engine {
 
   double time() const override { return time_; }
   std::int64_t step_count() const override { return step_; }
-  std::size_t particle_count() const override { return p_.size(); }
+  /// All particles of the run: with a domain, those of every subdomain (ghosts not counted).
+  std::size_t particle_count() const override { return options_.domain ? global_count_ : p_.size(); }
   std::string name() const override { return "cpu-reference"; }
   std::string precision() const override { return "float64"; }
   std::string device_description() const override;
@@ -90,9 +101,49 @@ class CpuEngine final : public Engine {
   /// Estimated host bytes per particle (state, scratch and neighbour list) at h/dp.
   static double bytes_per_particle(double smoothing_length_ratio, double skin_ratio = 0.3);
 
-  const ParticleSet& particles() const { return p_; }
+  const ParticleSet& particles() const { return p_; }   ///< owned particles, then ghosts
   const std::vector<HostRigidBody>& bodies() const { return bodies_; }
   std::size_t neighbour_list_builds() const { return list_builds_; }
+
+  // ---- Subdomain access, for a CpuDomain (cpu_domain.hpp) ----
+  /// Particles this engine integrates: the first owned_count() of particles(); the rest are ghosts.
+  std::size_t owned_count() const { return owned_; }
+  /// Radius of the neighbour search, 2h + skin: the halo width a domain must provide.
+  double search_radius() const { return 2.0 * h_ + options_.skin_ratio * dp_; }
+  /// Resizes every per-particle array to n, of which the first `owned` are owned (new entries
+  /// are zero until the caller fills them).
+  void resize_particles(std::size_t n, std::size_t owned);
+  /// f(name, std::vector<T>&) for every per-particle array that carries state from one pass or
+  /// step to the next: the ParticleSet fields, a^n, the artificial stress R and the sound speed.
+  /// A particle moved with all of them is the same particle on its new owner.
+  template <class F>
+  void for_each_particle_field(F&& f) {
+    for_each_set_field(p_, f);
+    f("ax", ax_); f("ay", ay_); f("az", az_);
+    f("rxx", rxx_); f("ryy", ryy_); f("rzz", rzz_); f("rxy", rxy_); f("ryz", ryz_); f("rxz", rxz_);
+    f("sound_speed", sound_speed_);
+  }
+  /// The fields a ghost needs before `stage`: what that pass reads of a neighbour (its
+  /// KinematicRecord or MomentumRecord) that changes within a step.
+  template <class F>
+  void for_each_halo_field(HaloStage stage, F&& f) {
+    f("x", p_.x); f("y", p_.y); f("z", p_.z); f("vx", p_.vx); f("vy", p_.vy); f("vz", p_.vz);
+    f("density", p_.density);
+    if (stage == HaloStage::momentum) {
+      f("sxx", p_.sxx); f("syy", p_.syy); f("szz", p_.szz); f("sxy", p_.sxy); f("syz", p_.syz); f("sxz", p_.sxz);
+      f("rxx", rxx_); f("ryy", ryy_); f("rzz", rzz_); f("rxy", rxy_); f("ryz", ryz_); f("rxz", rxz_);
+      f("sound_speed", sound_speed_);
+    }
+  }
+  /// Every array of a ParticleSet with its checkpoint name.
+  template <class Set, class F>
+  static void for_each_set_field(Set& p, F&& f) {
+    f("x", p.x); f("y", p.y); f("z", p.z); f("vx", p.vx); f("vy", p.vy); f("vz", p.vz);
+    f("mass", p.mass); f("density", p.density);
+    f("sxx", p.sxx); f("syy", p.syy); f("szz", p.szz); f("sxy", p.sxy); f("syz", p.syz); f("sxz", p.sxz);
+    f("plastic_strain", p.plastic_strain); f("kind", p.kind); f("body_id", p.body_id); f("id", p.id);
+    f("body_rx", p.body_rx); f("body_ry", p.body_ry); f("body_rz", p.body_rz);
+  }
 
  private:
   void compute_time_step();
@@ -105,6 +156,17 @@ class CpuEngine final : public Engine {
   void pass_momentum();
   void reduce_body_forces();
   void kick(double half_dt, bool closing);
+  void global_sum(double* values, std::size_t k) {
+    if (options_.domain) options_.domain->sum(values, k);
+  }
+  void global_max(double* values, std::size_t k) {
+    if (options_.domain) options_.domain->max(values, k);
+  }
+  void refresh_ghosts(HaloStage stage) {
+    if (options_.domain) options_.domain->refresh(*this, stage);
+  }
+  /// report_instability over the owned particles of every subdomain.
+  [[noreturn]] void fail_unstable();
 
   Scene scene_;
   CpuEngineOptions options_;
@@ -123,6 +185,8 @@ class CpuEngine final : public Engine {
   std::size_t list_builds_ = 0;
   double time_ = 0, dt_ = 0, h_ = 0, dp_ = 0, soil_mass_ = 0;
   std::int64_t step_ = 0;
+  std::size_t owned_ = 0;        // particles integrated here (all of them without a domain)
+  std::size_t global_count_ = 0; // with a domain: particles of all subdomains
   EnergyBudget accumulated_;   // dissipation/work terms only
   double viscous_power_total_ = 0, as_power_total_ = 0;  // from the last pass B
   Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;

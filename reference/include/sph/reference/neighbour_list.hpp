@@ -31,11 +31,14 @@ std::vector<std::uint32_t> spatial_order(const PositionArrays& p, const CellGrid
 
 class NeighbourList {
  public:
-  /// Cell-list build: only the 27 cells around each particle are searched.
-  void build_cell_list(const PositionArrays& p, double radius);
+  /// Cell-list build: only the 27 cells around each particle are searched. Lists for the
+  /// first `rows` particles (all by default; a subdomain's owned ones), over all p.count.
+  void build_cell_list(const PositionArrays& p, double radius, std::size_t rows = kAll);
   /// O(N^2) build, the oracle for the cell list in tests.
-  void build_brute_force(const PositionArrays& p, double radius);
+  void build_brute_force(const PositionArrays& p, double radius, std::size_t rows = kAll);
+  static constexpr std::size_t kAll = static_cast<std::size_t>(-1);
 
+  std::size_t rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
   const std::uint32_t* begin(std::size_t i) const { return indices_.data() + offsets_[i]; }
   const std::uint32_t* end(std::size_t i) const { return indices_.data() + offsets_[i + 1]; }
