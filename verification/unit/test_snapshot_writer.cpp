@@ -479,3 +479,55 @@ TEST_F(SnapshotWriterTest, LargeSnapshotSpansSeveralBlocks) {
   const std::string path = writer.write(p.view(2.0, 7));
   expect_snapshot(path, p, 2.0, 7);
 }
+
+TEST_F(SnapshotWriterTest, ADecomposedRunsPiecesAreIndexedAsOneSnapshotPerTime) {
+  // Three ranks (writers) of one run; rank 2 has no particle at the second snapshot.
+  const Particles a0(5, 0.0), a1(3, 10.0), a2(2, 20.0), b0(4, 30.0), b1(6, 40.0), b2(0, 50.0);
+  SnapshotWriter w0(dir_.string(), 0, 3), w1(dir_.string(), 1, 3), w2(dir_.string(), 2, 3);
+  EXPECT_THROW(w0.write(a0.view(0.0, 0)), std::logic_error);
+  const std::string p = w1.write_piece(a1.view(0.5, 7));
+  EXPECT_EQ(p, (dir_ / SnapshotWriter::piece_name(0, 1)).string());
+  EXPECT_EQ(SnapshotWriter::piece_name(0, 1), "snapshots/snapshot_000000_rank0001.h5");
+  w0.write_piece(a0.view(0.5, 7));
+  w2.write_piece(a2.view(0.5, 7));
+  w0.index_pieces(a0.view(0.5, 7), {5, 3, 2});
+  for (SnapshotWriter* w : {&w0, &w1, &w2}) EXPECT_EQ(w->snapshot_count(), 1u);
+  w0.write_piece(b0.view(1.5, 9));
+  w1.write_piece(b1.view(1.5, 9));
+  w2.write_piece(b2.view(1.5, 9));
+  w0.index_pieces(b0.view(1.5, 9), {4, 6, 0});
+  expect_snapshot(dir_ / SnapshotWriter::piece_name(0, 0), a0, 0.5, 7);
+  expect_snapshot(dir_ / SnapshotWriter::piece_name(1, 1), b1, 1.5, 9);
+  {
+    Id file(H5Fopen((dir_ / SnapshotWriter::piece_name(1, 2)).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    EXPECT_EQ(scalar_attribute<std::int64_t>(file, "rank", H5T_NATIVE_INT64), 2);
+    EXPECT_EQ(scalar_attribute<std::int64_t>(file, "ranks", H5T_NATIVE_INT64), 3);
+    EXPECT_EQ(scalar_attribute<std::int64_t>(file, "particle_count", H5T_NATIVE_INT64), 0);
+  }
+  // The index: a temporal collection of spatial collections, one Uniform grid per rank that has
+  // particles, each pointing at its own file.
+  const auto xml = read_xdmf();
+  const XmlNode& collection = xml->one("Domain").one("Grid");
+  EXPECT_EQ(collection.attr("CollectionType"), "Temporal");
+  const auto times = collection.all("Grid");
+  ASSERT_EQ(times.size(), 2u);
+  const std::vector<std::vector<std::size_t>> counts = {{5, 3, 2}, {4, 6}};
+  const double time_values[2] = {0.5, 1.5};
+  for (std::size_t t = 0; t < 2; ++t) {
+    const XmlNode& spatial = *times[t];
+    EXPECT_EQ(spatial.attr("GridType"), "Collection");
+    EXPECT_EQ(spatial.attr("CollectionType"), "Spatial");
+    EXPECT_EQ(std::strtod(spatial.one("Time").attr("Value").c_str(), nullptr), time_values[t]);
+    const auto pieces = spatial.all("Grid");
+    ASSERT_EQ(pieces.size(), counts[t].size());
+    for (std::size_t r = 0; r < pieces.size(); ++r) {
+      const XmlNode& grid = *pieces[r];
+      EXPECT_EQ(grid.attr("GridType"), "Uniform");
+      EXPECT_EQ(grid.one("Topology").attr("NumberOfElements"), std::to_string(counts[t][r]));
+      EXPECT_EQ(trim(grid.one("Geometry").one("DataItem").text),
+                SnapshotWriter::piece_name(t, static_cast<int>(r)) + ":/position");
+      EXPECT_EQ(grid.all("Attribute").size(), 7u);
+      EXPECT_TRUE(fs::exists(dir_ / SnapshotWriter::piece_name(t, static_cast<int>(r))));
+    }
+  }
+}

@@ -133,7 +133,7 @@ SnapshotWriter SnapshotWriter::resume(const std::string& run_dir, std::size_t ke
       throw std::runtime_error("cannot continue the snapshots: '" + path + "', written before the checkpoint, is " +
                                "missing or unreadable");
     const hid_t f = file.get();
-    Entry e{name, 0, 0, 0, false, false, false, false, false};
+    Entry e{name, 0, 0, 0, false, false, false, false, false, {}};
     std::int64_t count = 0;
     auto read_attribute = [&](const char* attr, hid_t type, void* out) {
       detail::H5Attribute a(check_id(H5Aopen(f, attr, H5P_DEFAULT), path, std::string("open attribute ") + attr));
@@ -171,6 +171,54 @@ SnapshotWriter SnapshotWriter::resume(const std::string& run_dir, std::size_t ke
   return w;
 }
 
+SnapshotWriter::SnapshotWriter(const std::string& run_dir, int piece, int pieces) : SnapshotWriter(run_dir) {
+  if (pieces < 1 || piece < 0 || piece >= pieces)
+    throw std::invalid_argument("SnapshotWriter: piece " + std::to_string(piece) + " of " + std::to_string(pieces));
+  piece_ = piece;
+  pieces_ = pieces;
+}
+
+std::string SnapshotWriter::piece_name(std::size_t index, int piece) {
+  char text[64];
+  std::snprintf(text, sizeof text, "snapshots/snapshot_%06zu_rank%04d.h5", index, piece);
+  return text;
+}
+
+std::string SnapshotWriter::write_piece(const SnapshotView& v) {
+  if (pieces_ == 0) throw std::logic_error("SnapshotWriter::write_piece: not a decomposed run's writer");
+  Entry entry{piece_name(pieces_written_, piece_), v.time_s, v.step, v.count, false, false, false, false, false, {}};
+  write_file(entry.name, v, entry);
+  ++pieces_written_;
+  return (fs::path(run_dir_) / entry.name).string();
+}
+
+void SnapshotWriter::index_pieces(const SnapshotView& v, const std::vector<std::int64_t>& counts) {
+  if (pieces_ == 0 || counts.size() != static_cast<std::size_t>(pieces_))
+    throw std::logic_error("SnapshotWriter::index_pieces: not a decomposed run's writer, or not one count a rank");
+  const std::size_t index = entries_.size();
+  Entry e{snapshot_name(index), v.time_s, v.step, 0, false, false, false, false, false, {}};
+  e.name = e.name.substr(0, e.name.size() - 3);  // "snapshots/snapshot_NNNNNN": the pieces' stem
+  for (std::int64_t c : counts) {
+    e.piece_counts.push_back(static_cast<std::size_t>(c));
+    e.count += static_cast<std::size_t>(c);
+  }
+  // Every rank stores the same fields: this view says which (a view of no particles may have
+  // null arrays: then those of a ParticleSet, all of them).
+  const bool none = v.count == 0;
+  e.velocity = none || present(v.velocity, "velocity");
+  e.stress = none || present(v.stress, "stress");
+  e.density = none || v.density != nullptr;
+  e.plastic_strain = none || v.plastic_strain != nullptr;
+  e.body_id = none || v.body_id != nullptr;
+  entries_.push_back(e);
+  try {
+    write_xdmf();
+  } catch (...) {
+    entries_.pop_back();
+    throw;
+  }
+}
+
 std::string SnapshotWriter::snapshot_name(std::size_t index) {
   char text[48];
   std::snprintf(text, sizeof text, "snapshots/snapshot_%06zu.h5", index);
@@ -178,9 +226,22 @@ std::string SnapshotWriter::snapshot_name(std::size_t index) {
 }
 
 std::string SnapshotWriter::write(const SnapshotView& v) {
+  if (pieces_ > 0) throw std::logic_error("SnapshotWriter::write: a decomposed run's writer writes pieces");
+  Entry entry{snapshot_name(entries_.size()), v.time_s, v.step, v.count, false, false, false, false,
+              false, {}};
+  write_file(entry.name, v, entry);
+  entries_.push_back(entry);
+  try {
+    write_xdmf();
+  } catch (...) {
+    entries_.pop_back();  // keep the index in step with what the XDMF lists
+    throw;
+  }
+  return (fs::path(run_dir_) / entry.name).string();
+}
+
+void SnapshotWriter::write_file(const std::string& name, const SnapshotView& v, Entry& entry) const {
   const std::size_t n = v.count;
-  Entry entry{snapshot_name(entries_.size()), v.time_s, v.step, n, false, false, false, false,
-              false};
   if (n > 0 && (!present(v.position, "position") || v.kind == nullptr || v.particle_id == nullptr))
     throw std::invalid_argument("SnapshotWriter: position, kind and particle_id are required");
   entry.velocity = n > 0 && present(v.velocity, "velocity");
@@ -192,7 +253,7 @@ std::string SnapshotWriter::write(const SnapshotView& v) {
   // Written under a temporary name and renamed when closed: a snapshot file with its final
   // name is always complete, and the XDMF only ever lists such files.
   detail::silence_hdf5_errors();
-  const std::string path = (fs::path(run_dir_) / entry.name).string();
+  const std::string path = (fs::path(run_dir_) / name).string();
   const std::string tmp = path + ".tmp";
   try {
     detail::H5File file(
@@ -220,6 +281,10 @@ std::string SnapshotWriter::write(const SnapshotView& v) {
     detail::write_int64_attribute(f, "particle_count", static_cast<std::int64_t>(n), tmp);
     detail::write_string_attribute(f, "stress_layout", kStressLayout, tmp);
     detail::write_string_attribute(f, "kind_values", "0 soil, 1 wall, 2 body", tmp);
+    if (pieces_ > 0) {  // one rank's part of a decomposed run's snapshot
+      detail::write_int64_attribute(f, "rank", piece_, tmp);
+      detail::write_int64_attribute(f, "ranks", pieces_, tmp);
+    }
     if (!file.close()) detail::fail(tmp, "close");
     std::error_code ec;
     fs::rename(tmp, path, ec);
@@ -230,15 +295,6 @@ std::string SnapshotWriter::write(const SnapshotView& v) {
     fs::remove(tmp, ignored);  // no half-written file left behind (H5File closed it by now)
     throw;
   }
-
-  entries_.push_back(entry);
-  try {
-    write_xdmf();
-  } catch (...) {
-    entries_.pop_back();  // keep the index in step with what the XDMF lists
-    throw;
-  }
-  return path;
 }
 
 // XDMF 3 temporal collection. DataItem paths are relative to the .xdmf file (both sit in the
@@ -250,38 +306,57 @@ void SnapshotWriter::write_xdmf() const {
   x += "<Xdmf xmlns:xi=\"http://www.w3.org/2001/XInclude\" Version=\"3.0\">\n";
   x += "  <Domain>\n";
   x += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  // One Uniform grid: `count` particles of file `file`, with the fields `e` has.
+  auto uniform = [&](const Entry& e, const std::string& file, const std::string& grid_name, std::size_t count,
+                     const std::string& indent, bool with_time) {
+    std::string g;
+    const std::string n = std::to_string(count);
+    auto item = [&](const std::string& dims, const char* type, int precision, const char* dataset) {
+      return indent + "    <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
+             std::to_string(precision) + "\" Format=\"HDF\">" + file + ":/" + dataset + "</DataItem>\n";
+    };
+    auto attribute = [&](const char* name, const char* kind, const std::string& dims, const char* type,
+                         int precision) {
+      return indent + "  <Attribute Name=\"" + name + "\" AttributeType=\"" + kind + "\" Center=\"Node\">\n" +
+             item(dims, type, precision, name) + indent + "  </Attribute>\n";
+    };
+    g += indent + "<Grid Name=\"" + grid_name + "\" GridType=\"Uniform\">\n";
+    if (with_time) {
+      g += indent + "  <Time Value=\"" + format_double(e.time_s) + "\"/>\n";
+      g += indent + "  <Information Name=\"step\" Value=\"" + std::to_string(e.step) + "\"/>\n";
+    }
+    g += indent + "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n + "\" NodesPerElement=\"1\">\n";
+    g += item(n, "Int", 8, "connectivity");
+    g += indent + "  </Topology>\n";
+    g += indent + "  <Geometry GeometryType=\"XYZ\">\n";
+    g += item(n + " 3", "Float", 8, "position");
+    g += indent + "  </Geometry>\n";
+    if (e.velocity) g += attribute("velocity", "Vector", n + " 3", "Float", 8);
+    if (e.density) g += attribute("density", "Scalar", n, "Float", 8);
+    if (e.stress) g += attribute("stress", "Tensor", n + " 9", "Float", 8);
+    if (e.plastic_strain) g += attribute("plastic_strain", "Scalar", n, "Float", 8);
+    g += attribute("kind", "Scalar", n, "UChar", 1);
+    if (e.body_id) g += attribute("body_id", "Scalar", n, "Int", 4);
+    g += attribute("particle_id", "Scalar", n, "Int", 8);
+    g += indent + "</Grid>\n";
+    return g;
+  };
   for (const Entry& e : entries_) {
-    const std::string n = std::to_string(e.count);
-    auto item = [&](const std::string& dims, const char* type, int precision,
-                    const char* dataset) {
-      return "          <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type +
-             "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + e.name +
-             ":/" + dataset + "</DataItem>\n";
-    };
-    auto attribute = [&](const char* name, const char* kind, const std::string& dims,
-                         const char* type, int precision) {
-      return std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"" + kind +
-             "\" Center=\"Node\">\n" + item(dims, type, precision, name) +
-             "        </Attribute>\n";
-    };
-    const std::string stem = fs::path(e.name).stem().string();
-    x += "      <Grid Name=\"" + stem + "\" GridType=\"Uniform\">\n";
+    if (e.piece_counts.empty()) {
+      x += uniform(e, e.name, fs::path(e.name).stem().string(), e.count, "      ", true);
+      continue;
+    }
+    // A decomposed run's snapshot: a spatial collection of the ranks' files.
+    const std::string stem = fs::path(e.name).filename().string();
+    x += "      <Grid Name=\"" + stem + "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
     x += "        <Time Value=\"" + format_double(e.time_s) + "\"/>\n";
     x += "        <Information Name=\"step\" Value=\"" + std::to_string(e.step) + "\"/>\n";
-    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
-         "\" NodesPerElement=\"1\">\n";
-    x += item(n, "Int", 8, "connectivity");
-    x += "        </Topology>\n";
-    x += "        <Geometry GeometryType=\"XYZ\">\n";
-    x += item(n + " 3", "Float", 8, "position");
-    x += "        </Geometry>\n";
-    if (e.velocity) x += attribute("velocity", "Vector", n + " 3", "Float", 8);
-    if (e.density) x += attribute("density", "Scalar", n, "Float", 8);
-    if (e.stress) x += attribute("stress", "Tensor", n + " 9", "Float", 8);
-    if (e.plastic_strain) x += attribute("plastic_strain", "Scalar", n, "Float", 8);
-    x += attribute("kind", "Scalar", n, "UChar", 1);
-    if (e.body_id) x += attribute("body_id", "Scalar", n, "Int", 4);
-    x += attribute("particle_id", "Scalar", n, "Int", 8);
+    const std::size_t index = static_cast<std::size_t>(std::stoull(stem.substr(stem.find('_') + 1)));
+    for (std::size_t r = 0; r < e.piece_counts.size(); ++r) {
+      if (e.piece_counts[r] == 0) continue;  // an empty grid is no use to a reader
+      const std::string file = piece_name(index, static_cast<int>(r));
+      x += uniform(e, file, fs::path(file).stem().string(), e.piece_counts[r], "        ", false);
+    }
     x += "      </Grid>\n";
   }
   x += "    </Grid>\n";

@@ -20,6 +20,7 @@
 #include "sph/io/timeseries_writer.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/progress.hpp"
+#include "sph/run/run_group.hpp"
 #include "sph/run/watchdog.hpp"
 #include "sph/scene/scene_loader.hpp"
 
@@ -186,6 +187,39 @@ void clear_stop_request() {
 
 RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engine& engine, io::RunDirectory& directory,
                          const RunOptions& options) {
+  return run_simulation(scene, counts, engine, &directory, options);
+}
+
+RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engine& engine, io::RunDirectory* dir,
+                         const RunOptions& options) {
+  RunGroup* const group = options.group;
+  const bool root = group == nullptr || group->rank() == 0;  // writes the directory's files
+  if (root && dir == nullptr) throw std::invalid_argument("run_simulation: no run directory");
+  if (group != nullptr && options.resume_from != nullptr)
+    throw std::invalid_argument("run_simulation: a decomposed run cannot be continued from a checkpoint");
+  const std::string run_dir = dir != nullptr ? dir->path() : options.output_directory;
+  // Decomposed runs write no checkpoints (the CPU engine saves no subdomain state).
+  const bool checkpoints = group == nullptr;
+  // With a group, `f` runs on the ranks where `here` holds, then every rank learns the first
+  // error of any of them and throws it (GroupError), so that all take the same branch. Alone,
+  // f() runs as it is.
+  auto together = [&](bool here, auto&& f) {
+    if (group == nullptr) {
+      f();
+      return;
+    }
+    std::string error;
+    if (here) {
+      try {
+        f();
+      } catch (const std::exception& e) {
+        error = e.what();
+        if (error.empty()) error = "an error without a message";
+      }
+    }
+    error = group->first_error(error);
+    if (!error.empty()) throw GroupError(error);
+  };
   RunResult result;
   const auto session_start = std::chrono::steady_clock::now();
   auto session_seconds = [&] {
@@ -208,7 +242,15 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     ParticleSet host;
     auto write_snapshot = [&] {
       engine.copy_particles(host);
-      snapshots->write(host.view(engine.time() - settle, engine.step_count()));
+      const SnapshotView view = host.view(engine.time() - settle, engine.step_count());
+      if (group == nullptr) {
+        snapshots->write(view);
+        return;
+      }
+      // A piece per rank, then rank 0 indexes the snapshot made of them.
+      together(true, [&] { snapshots->write_piece(view); });
+      const std::vector<std::int64_t> piece_counts = group->gather(static_cast<std::int64_t>(view.count));
+      together(root, [&] { snapshots->index_pieces(view, piece_counts); });
     };
     auto write_checkpoint = [&] {
       series->sync();  // the rows up to this step are durable before the checkpoint that counts them
@@ -220,7 +262,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       saved.timeseries_rows = static_cast<std::int64_t>(series->rows());
       saved.wall_seconds = tr.wall_seconds + session_seconds();
       c.driver = to_record(saved);
-      last_checkpoint = io::write_checkpoint(directory.path(), c, scene.run.checkpoints_kept);
+      last_checkpoint = io::write_checkpoint(dir->path(), c, scene.run.checkpoints_kept);
       last_checkpoint_step = engine.step_count();
       last_checkpoint_wall = session_seconds();
     };
@@ -246,7 +288,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
                              e.elastic - tr.elastic0, e.plastic_dissipated, e.viscous_dissipated,
                              e.artificial_stress_work, e.damping_removed, e.drive_work, e.total() - tr.e0, d.momentum.z,
                              d.max_speed});
-      series->append(row);
+      together(root, [&] { series->append(row); });
       // A driven body's work, when larger, is the scale (plate sinkage: the drive puts in far
       // more than the plate's kinetic energy).
       if (tr.released && d.time_s >= settle)
@@ -261,7 +303,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       // Temporary files of writes that a kill cut short (checkpoints, markers, the XDMF index).
       for (const std::string sub : {"", "checkpoints"}) {
         std::error_code ec;
-        for (const auto& entry : std::filesystem::directory_iterator(directory.path_of(sub), ec)) {
+        for (const auto& entry : std::filesystem::directory_iterator(dir->path_of(sub), ec)) {
           const std::string name = entry.path().filename().string();
           if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) std::filesystem::remove(entry.path(), ec);
         }
@@ -270,17 +312,22 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       tr = trackers_from(c.driver, scene.bodies.size());
       tr.restarts.push_back(c.engine.step);
       series = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::resume(
-          directory.path(), timeseries_columns(scene), "step", static_cast<double>(c.engine.step),
+          dir->path(), timeseries_columns(scene), "step", static_cast<double>(c.engine.step),
           static_cast<std::size_t>(tr.timeseries_rows)));
       snapshots = std::make_unique<io::SnapshotWriter>(
-          io::SnapshotWriter::resume(directory.path(), static_cast<std::size_t>(tr.snapshot_count)));
+          io::SnapshotWriter::resume(dir->path(), static_cast<std::size_t>(tr.snapshot_count)));
       last_checkpoint = c.path;
       last_checkpoint_step = c.engine.step;
       continuing = true;
     } else {
-      io::write_text_file_atomically(directory.path_of("scene.resolved.yaml"), scene_text);
-      series = std::make_unique<io::TimeSeriesWriter>(directory.path(), timeseries_columns(scene));
-      snapshots = std::make_unique<io::SnapshotWriter>(directory.path());
+      together(root, [&] {
+        io::write_text_file_atomically(dir->path_of("scene.resolved.yaml"), scene_text);
+        series = std::make_unique<io::TimeSeriesWriter>(dir->path(), timeseries_columns(scene));
+      });
+      together(true, [&] {
+        snapshots = group == nullptr ? std::make_unique<io::SnapshotWriter>(run_dir)
+                                     : std::make_unique<io::SnapshotWriter>(run_dir, group->rank(), group->size());
+      });
       tr.released = settle <= 0.0;
       engine.set_settling(!tr.released);
       if (tr.released)
@@ -296,10 +343,10 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       if (tr.released) energy_reference(initial);
       record(initial);
       write_snapshot();
-      write_checkpoint();  // from the start there is a last good state to name and to continue from
+      if (checkpoints) write_checkpoint();  // from the start there is a last good state to name and to continue from
     }
 
-    ProgressLine progress(stderr, scene.run.progress_every_seconds, !options.quiet);
+    ProgressLine progress(stderr, scene.run.progress_every_seconds, !options.quiet && root);
     const std::size_t particles = engine.particle_count();
     const int ts_every = scene.run.timeseries_every_steps;
     const int snap_every = scene.run.snapshot_every_steps;
@@ -308,7 +355,15 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     const std::int64_t session_first_step = engine.step_count();
     while (engine.time() < end_run_time * (1.0 - 1e-12)) {
       if (scene.run.max_steps > 0 && engine.step_count() >= scene.run.max_steps) break;
-      if (g_stop_requested) {
+      const bool stop = group == nullptr ? g_stop_requested.load() : group->any(g_stop_requested);
+      if (stop && !checkpoints) {
+        std::ostringstream m;
+        m << "interrupted by " << signal_name(g_stop_signal) << " after step " << engine.step_count()
+          << " (impact time " << engine.time() - settle
+          << " s); a decomposed run writes no checkpoints (not implemented), so it cannot be continued";
+        throw GroupError(m.str());
+      }
+      if (stop) {
         std::string note;
         if (last_checkpoint_step != engine.step_count()) {
           try {
@@ -324,12 +379,12 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
         std::ostringstream m;
         m << "interrupted by " << signal_name(g_stop_signal) << " after step " << engine.step_count()
           << " (impact time " << engine.time() - settle << " s); last checkpoint: "
-          << relative_to(last_checkpoint, directory.path()) << " (step " << last_checkpoint_step << ")" << note
-          << "; continue with: sph run --restart " << directory.path();
+          << relative_to(last_checkpoint, dir->path()) << " (step " << last_checkpoint_step << ")" << note
+          << "; continue with: sph run --restart " << dir->path();
         result.status = RunStatus::interrupted;
         result.message = m.str();
         result.checkpoint = last_checkpoint;
-        directory.finish_interrupted(result.message);
+        dir->finish_interrupted(result.message);
         return result;
       }
       if (!tr.released && engine.time() >= settle) {
@@ -359,19 +414,19 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
         record(d);
       }
       if (snap_every > 0 && s % snap_every == 0) write_snapshot();
-      if ((checkpoint_every > 0 && s % checkpoint_every == 0) ||
-          (checkpoint_wall > 0 && session_seconds() - last_checkpoint_wall >= checkpoint_wall))
+      if (checkpoints && ((checkpoint_every > 0 && s % checkpoint_every == 0) ||
+                          (checkpoint_wall > 0 && session_seconds() - last_checkpoint_wall >= checkpoint_wall)))
         write_checkpoint();
       const double elapsed = session_seconds();
       progress.update(t_impact, scene.run.end_time_s, s,
                       static_cast<double>(particles) * static_cast<double>(s - session_first_step) / elapsed, elapsed,
                       engine.time() / end_run_time);
-      if (s % 64 == 0) series->flush();
+      if (s % 64 == 0) together(root, [&] { series->flush(); });
     }
     const StepDiagnostics final_state = engine.diagnostics();
     if (final_state.step % ts_every != 0) record(final_state);
     write_snapshot();
-    series->close();
+    together(root, [&] { series->close(); });
     progress.finish();
     const double elapsed = tr.wall_seconds + session_seconds();
 
@@ -416,18 +471,24 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
                         {"final_velocity_z_m_s", bd.velocity.z}});
     }
     summary["bodies"] = bodies;
+    if (options.summary_extras) {
+      nlohmann::json extras = options.summary_extras();
+      if (!extras.is_null()) summary["distributed"] = std::move(extras);
+    }
     summary["energy"] = {{"balance_error_relative", tr.max_energy_error},
                          {"balance_error_definition",
                           "max over the impact phase of |E(t) - E(release)| / E_ref, E = kinetic + gravitational + "
                           "elastic + dissipated - drive work; E_ref = body kinetic energy at release (or initial elastic "
                           "energy), or the drives' work since release where larger"},
                          {"reference_j", tr.e_ref}};
-    io::write_summary_json(directory.path_of("summary.json"), summary);
-    directory.finish_success();
-    // A completed run is not continued: its checkpoints go (summary.json and the last snapshot
-    // hold the results).
-    std::error_code ignored;
-    std::filesystem::remove_all(directory.path_of("checkpoints"), ignored);
+    together(root, [&] {
+      io::write_summary_json(dir->path_of("summary.json"), summary);
+      dir->finish_success();
+      // A completed run is not continued: its checkpoints go (summary.json and the last snapshot
+      // hold the results).
+      std::error_code ignored;
+      std::filesystem::remove_all(dir->path_of("checkpoints"), ignored);
+    });
     result.completed = true;
     result.status = RunStatus::completed;
     result.summary = summary;
@@ -438,21 +499,34 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     if (last_checkpoint.empty())
       msg << "none was saved";
     else
-      msg << "the checkpoint " << relative_to(last_checkpoint, directory.path()) << " (step " << last_checkpoint_step
+      msg << "the checkpoint " << relative_to(last_checkpoint, run_dir) << " (step " << last_checkpoint_step
           << ")";
     result.message = msg.str();
     result.checkpoint = last_checkpoint;
-    directory.finish_failure(result.message);
+    if (dir != nullptr) dir->finish_failure(result.message);
   } catch (const std::exception& e) {
     result.status = RunStatus::failed;
     result.checkpoint = last_checkpoint;
+    if (group != nullptr && dynamic_cast<const GroupError*>(&e) == nullptr) {
+      // An error of this rank alone, maybe in the middle of a step the others are waiting in:
+      // mark the run failed if this is rank 0, then end every rank.
+      std::ostringstream msg;
+      msg << e.what() << " (rank " << group->rank() << ", at step " << engine.step_count() << ")";
+      if (dir != nullptr) {
+        try {
+          dir->finish_failure(msg.str());
+        } catch (const std::exception&) {
+        }
+      }
+      group->abort(msg.str());
+    }
     if (options.resume_from != nullptr && !continuing) {
       // The restart could not set up (the engine state, the time series or the snapshots do not
       // match the checkpoint): nothing was computed and the files are as they were, so the run
       // stays resumable once the cause is fixed.
       result.message = std::string("cannot continue from ") + options.resume_from->path + ": " + e.what();
       try {
-        directory.finish_interrupted(result.message);
+        dir->finish_interrupted(result.message);
         return result;
       } catch (const std::exception& marking) {
         result.message += std::string("; ") + marking.what();
@@ -461,7 +535,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     std::ostringstream msg;
     msg << e.what() << " (at step " << engine.step_count() << ", run time " << engine.time() << " s)";
     result.message = msg.str();
-    directory.finish_failure(result.message);
+    if (dir != nullptr) dir->finish_failure(result.message);
   }
   return result;
 }

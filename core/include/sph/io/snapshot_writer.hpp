@@ -21,6 +21,12 @@
 // After each file, `<run_dir>/snapshots.xdmf` is rewritten atomically: an XDMF 3 temporal
 // collection with one Uniform grid per snapshot so far, referring to the .h5 files by paths
 // relative to the .xdmf file, so a run directory can be moved or copied as a whole.
+//
+// A decomposed run (several ranks, distributed/) writes one file per rank and snapshot,
+// `snapshots/snapshot_NNNNNN_rankRRRR.h5` (the same datasets, for the particles that rank owns;
+// connectivity 0..n_r-1 within the file), and rank 0 indexes them: in snapshots.xdmf each
+// snapshot is then a spatial collection of one Uniform grid per rank with particles, which
+// ParaView shows as one multiblock data set per time.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -38,6 +44,8 @@ class SnapshotWriter {
  public:
   /// Creates `<run_dir>/snapshots/` if needed. Nothing else is written until write().
   explicit SnapshotWriter(const std::string& run_dir);
+  /// Rank `piece` of a decomposed run of `pieces` ranks (write_piece / index_pieces).
+  SnapshotWriter(const std::string& run_dir, int piece, int pieces);
 
   /// Continues the snapshots of an unfinished run (sph run --restart): keeps snapshots
   /// 0 .. kept-1 (those written up to the checkpoint; their index entries are read back from the
@@ -51,11 +59,20 @@ class SnapshotWriter {
   /// (the snapshot index is then not consumed and the XDMF still lists only complete files).
   std::string write(const SnapshotView& view);
 
-  std::size_t snapshot_count() const { return entries_.size(); }
+  /// Decomposed run, every rank: writes this rank's file of the next snapshot (as write() does,
+  /// temporary name, then renamed) and returns its path.
+  std::string write_piece(const SnapshotView& view);
+  /// Decomposed run, rank 0, after every rank's write_piece() of the same snapshot: adds it to
+  /// snapshots.xdmf; counts[r] is rank r's particle count (ranks without particles are left out).
+  void index_pieces(const SnapshotView& view, const std::vector<std::int64_t>& counts);
+
+  std::size_t snapshot_count() const { return pieces_ > 0 ? pieces_written_ : entries_.size(); }
   const std::string& xdmf_path() const { return xdmf_path_; }
 
   /// Relative file name of snapshot `index`: "snapshots/snapshot_000042.h5".
   static std::string snapshot_name(std::size_t index);
+  /// "snapshots/snapshot_000042_rank0003.h5".
+  static std::string piece_name(std::size_t index, int piece);
 
  private:
   struct Entry {  // what the XDMF needs to know about one written file
@@ -64,12 +81,16 @@ class SnapshotWriter {
     std::int64_t step;
     std::size_t count;
     bool velocity, density, stress, plastic_strain, body_id;
+    std::vector<std::size_t> piece_counts;  ///< decomposed run: particles of each rank's file
   };
   void write_xdmf() const;
+  void write_file(const std::string& name, const SnapshotView& view, Entry& entry) const;
 
   std::string run_dir_;
   std::string xdmf_path_;
   std::vector<Entry> entries_;
+  int piece_ = 0, pieces_ = 0;       ///< decomposed run: this rank, the ranks (0: not decomposed)
+  std::size_t pieces_written_ = 0;   ///< snapshots of which this rank wrote its piece
 };
 
 }  // namespace sph::io

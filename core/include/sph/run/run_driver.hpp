@@ -12,6 +12,7 @@
 // and when a stop is requested; the newest run.checkpoints_kept are kept, and all are removed
 // once the run has completed.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,8 @@ class RunDirectory;
 struct Checkpoint;
 }  // namespace io
 
+class RunGroup;  // run_group.hpp
+
 struct RunOptions {
   std::string output_directory;
   bool quiet = false;               ///< no progress line
@@ -36,6 +39,15 @@ struct RunOptions {
   /// is restored from it, the time series is cut back to its step, later snapshots are deleted.
   /// The caller has checked that it belongs to this scene and engine.
   const io::Checkpoint* resume_from = nullptr;
+  /// A decomposed run (distributed/): this process is one rank of `group`, the engine one
+  /// subdomain whose diagnostics are global. Rank 0 writes the directory's files (markers, scene,
+  /// time series, summary, snapshot index); every rank writes its snapshot pieces
+  /// (io::SnapshotWriter pieces). No checkpoints are written (not implemented for decomposed runs),
+  /// so a stop request ends the run FAILED, and resume_from must be null. nullptr: one process.
+  RunGroup* group = nullptr;
+  /// Called (on every rank, collectively) just before summary.json is written: its value goes
+  /// into the summary as "distributed" (if not null).
+  std::function<nlohmann::json()> summary_extras;
 };
 
 enum class RunStatus {
@@ -60,6 +72,11 @@ struct RunResult {
 /// set up (the time series or snapshots on disk do not match the checkpoint) returns `failed`
 /// with the directory marked interrupted again, unchanged: it stays resumable.
 RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engine& engine, io::RunDirectory& directory,
+                         const RunOptions& options);
+
+/// The same for one rank of a decomposed run (RunOptions::group): `directory` is rank 0's (the
+/// other ranks pass nullptr and write into RunOptions::output_directory, which rank 0 created).
+RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engine& engine, io::RunDirectory* directory,
                          const RunOptions& options);
 
 /// Requests a clean stop of a running simulation (async-signal-safe: a SIGINT/SIGTERM handler
