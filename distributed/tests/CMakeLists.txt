@@ -30,3 +30,22 @@ function(sph_add_mpi_test name)
 endfunction()
 
 sph_add_mpi_test(test_distributed_unit LABEL unit RANKS "1;2;3" SOURCES test_collectives.cpp)
+sph_add_mpi_test(test_decomposition LABEL unit RANKS "1;2;3" SOURCES test_decomposition.cpp)
+
+# sph-mpi end to end against sph (python3 with h5py and numpy: Debian's /usr/bin/python3 first,
+# as validation/analysis does, since the first python3 on PATH may be a pyenv one without them).
+if(EXISTS /usr/bin/python3)
+  set(SPH_MPI_TEST_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(SPH_MPI_TEST_PYTHON ${Python3_EXECUTABLE})
+endif()
+if(MPIEXEC_EXECUTABLE)
+  add_test(NAME sph_mpi_end_to_end
+           COMMAND ${SPH_MPI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_mpi.py ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:sph> $<TARGET_FILE:sph-mpi> ${CMAKE_SOURCE_DIR})
+else()
+  add_test(NAME sph_mpi_end_to_end COMMAND sh -c "echo 'skipped: no mpiexec found when configuring'; exit 77")
+endif()
+set_tests_properties(sph_mpi_end_to_end PROPERTIES LABELS verification TIMEOUT 900 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "${SPH_MPI_TEST_ENV}" PROCESSORS 2)

@@ -133,6 +133,18 @@ constexpr double kPlateauPlasticStrain = 0.02;
 /// factor 25 and still catches any non-antisymmetric term (those show at 1e-6 and above).
 constexpr double kMomentumRoundOff = 1e-10;
 
+/// One run decomposed over several MPI ranks against the same run on one (double precision,
+/// ~1e4 particles, ~100 steps of an impact). The ranks add the same pair terms and per-particle
+/// sums in another order (each rank sorts and lists its own particles; the block sums and the
+/// rank-ordered MPI sums group them differently), so each step differs by round-off,
+/// ~ sqrt(170 terms) x eps ~ 3e-15 relative, and the difference random-walks and grows through
+/// the nonlinear (plastic, contact) update. Measured (distributed/README.md): 5e-15 of dp in
+/// particle positions and 5e-15 of the force scale after 100 steps with 2 and 3 ranks. A halo
+/// that misses a field (ghost stresses left stale, tried by hand) moves the body by 6e-4 of
+/// its size and breaks momentum by 4e-4: 1e-10 sits four orders of magnitude above the first
+/// and six below the second.
+constexpr double kRankCountRoundOff = 1e-10;
+
 /// The same in float32 on the GPU: per particle, 170 pair terms of magnitude ~ sigma dp^2
 /// (~25 mN) sum to a net force of ~ m g (~1.5 mN), so rounding of the sum is ~ 4 N x 1.2e-7 x
 /// sqrt(170) ~ 6e-6 N; over 5000 soil particles (random: x 70) and 150 steps (x 12) against a
@@ -183,6 +195,7 @@ using sph::verification::tol::kGeostatic;
 using sph::verification::tol::kPWaveSpeed;
 using sph::verification::tol::kMomentumRoundOff;
 using sph::verification::tol::kMomentumRoundOffFloat;
+using sph::verification::tol::kRankCountRoundOff;
 using sph::verification::tol::kGpuComparisonSteps;
 using sph::verification::tol::gpu_field_tolerance;
 using sph::verification::tol::kGpuImpactDuration;

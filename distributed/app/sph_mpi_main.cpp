@@ -1,0 +1,261 @@
+// sph-mpi: `sph run` on several MPI ranks (distributed/README.md).
+//   mpirun -np N sph-mpi run SCENE [-o DIR] [--engine cpu] [--threads T] [-q]
+//                        [--rebalance-threshold X] [--rebalance-every-builds K]
+//
+// Every rank reads the scene and generates the particles, keeps its slab and runs the CPU
+// engine on it; rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
+// summary.json, the snapshot index), every rank its snapshot pieces. Exit status as `sph run`
+// (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input (nothing run);
+// 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
+// it was if another) and every rank exits without waiting for another.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "sph/distributed/mpi_cpu_domain.hpp"
+#include "sph/distributed/mpi_run_group.hpp"
+#include "sph/distributed/mpi_session.hpp"
+#include "sph/io/run_directory.hpp"
+#include "sph/particles/generate.hpp"
+#include "sph/reference/cpu_engine.hpp"
+#include "sph/run/run_driver.hpp"
+#include "sph/run/watchdog.hpp"
+#include "sph/scene/scene_loader.hpp"
+
+namespace {
+
+constexpr int kExitFailed = 1, kExitBadInput = 2, kExitUnstable = 5;
+
+double available_memory_bytes() {
+  std::ifstream f("/proc/meminfo");
+  std::string key, unit;
+  double value = 0;
+  while (f >> key >> value >> unit)
+    if (key == "MemAvailable:") return value * 1024.0;
+  return 0;
+}
+
+std::string default_output_directory(const std::string& scene_name) {
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + scene_name + "-" + stamp;
+}
+
+void on_signal(int signal) {
+  sph::request_stop(signal);
+  static const char text[] = "\nsph-mpi: stop requested: the ranks stop after this step (no checkpoint)\n";
+  (void)!::write(STDERR_FILENO, text, sizeof text - 1);
+}
+
+/// Every rank's (status, message) → the same status on every rank (the worst), and rank 0
+/// prints the message of the lowest rank that has one. Returns the status.
+int agree(sph::distributed::MpiRunGroup& group, int status, const std::string& message) {
+  int worst = status;
+  MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (worst != 0) {
+    const std::string text = group.first_error(status != 0 ? message : "");
+    if (group.rank() == 0 && !text.empty()) std::fprintf(stderr, "%s\n", text.c_str());
+  }
+  return worst;
+}
+
+struct Arguments {
+  std::string scene_path, output, engine = "cpu", restart;
+  int threads = 0;
+  bool quiet = false;
+  sph::distributed::DecompositionOptions decomposition;
+};
+
+int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
+  sph::distributed::MpiRunGroup group(MPI_COMM_WORLD);
+  const bool root = mpi.rank() == 0;
+  // Requests the engine cannot honour: the same answer on every rank, no collective needed.
+  if (!a.restart.empty()) {
+    if (root)
+      std::fprintf(stderr, "sph-mpi: --restart: decomposed runs write no checkpoints yet, so none can be continued\n");
+    return kExitBadInput;
+  }
+  if (a.engine != "cpu") {
+    if (root)
+      std::fprintf(stderr, "sph-mpi: --engine %s: only the CPU engine runs decomposed (GPU ranks are not "
+                   "implemented); use --engine cpu, or sph run for one GPU\n", a.engine.c_str());
+    return kExitBadInput;
+  }
+  if (a.scene_path.empty()) {
+    if (root) std::fprintf(stderr, "sph-mpi: a scene file is required (sph run has the built-in default)\n");
+    return kExitBadInput;
+  }
+  // The scene, on every rank (each reads the file: a rank that cannot is named).
+  sph::Scene scene;
+  int status = 0;
+  std::string message;
+  try {
+    scene = sph::load_scene(a.scene_path);
+    // Memory on this host: every rank generates the whole bed once (about 2 ParticleSets of
+    // 170 bytes a particle while it takes its slab), then holds its slab and halo in the engine.
+    const int ranks = mpi.size();
+    const double engine_share =
+        sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio) / ranks * 1.5;
+    const double per_particle = (2 * 170.0 + engine_share) * mpi.local_size();
+    const double memory = available_memory_bytes();
+    sph::check_memory(scene, per_particle, memory > 0 ? 0.9 * memory : 1e18, "cpu-reference (per host, all its ranks)");
+  } catch (const sph::SceneError& e) {
+    status = kExitBadInput;
+    message = e.what();
+  } catch (const std::exception& e) {
+    status = kExitBadInput;
+    message = std::string("sph-mpi: ") + e.what();
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  const std::string output = a.output.empty() ? default_output_directory(scene.name) : a.output;
+  // Every rank must name the same directory (the default has the time in it: rank 0's).
+  const std::string dir_path = sph::distributed::broadcast_text(MPI_COMM_WORLD, output, 0);
+  std::unique_ptr<sph::io::RunDirectory> directory;
+  status = 0;
+  message.clear();
+  if (root) {
+    try {
+      directory = std::make_unique<sph::io::RunDirectory>(sph::io::RunDirectory::create(dir_path));
+    } catch (const std::exception& e) {
+      status = kExitBadInput;
+      message = std::string("sph-mpi: ") + e.what();
+    }
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+
+  const int threads = a.threads > 0 ? a.threads
+                                    : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / mpi.local_size());
+  const int axis = sph::distributed::longest_horizontal_axis(scene);
+  const std::string note = "the CPU engine on " + std::to_string(mpi.size()) + " MPI ranks x " +
+                           std::to_string(threads) + " OpenMP threads, slabs along " + (axis == 0 ? "x" : "y") +
+                           " by particle count (sph-mpi)";
+  const sph::ParticleCounts counts = sph::count_particles(scene);
+  if (root)
+    std::fprintf(stderr, "sph-mpi: scene '%s' (%s), %zu particles (%zu soil, %zu wall, %zu body)\nsph-mpi: %s\n"
+                 "sph-mpi: output: %s\n",
+                 scene.name.c_str(), scene.source_path.c_str(), counts.total(), counts.soil, counts.wall, counts.body,
+                 note.c_str(), dir_path.c_str());
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  sph::distributed::DistributedCpuEngine d;
+  try {
+    sph::reference::CpuEngineOptions options;
+    options.threads = threads;
+    d = sph::distributed::make_distributed_cpu_engine(scene, sph::generate_particles(scene), MPI_COMM_WORLD, options,
+                                                      a.decomposition);
+  } catch (const sph::SimulationUnstable& e) {  // the initial state: every rank throws it
+    if (root) {
+      directory->finish_failure(e.what());
+      std::fprintf(stderr, "sph-mpi: run FAILED: %s\n", e.what());
+    }
+    return kExitUnstable;
+  } catch (const std::exception& e) {
+    if (root) directory->finish_failure(e.what());
+    group.abort(std::string("setting up the engine: ") + e.what());
+  }
+
+  sph::RunOptions run_options;
+  run_options.output_directory = dir_path;
+  run_options.quiet = a.quiet;
+  run_options.engine_choice_note = note;
+  run_options.group = &group;
+  run_options.summary_extras = [&]() -> nlohmann::json {
+    const sph::distributed::MpiCpuDomain& dom = *d.domain;
+    const sph::distributed::DecompositionStats& st = dom.stats();
+    const std::vector<std::int64_t> ghosts = group.gather(st.ghosts);
+    const std::vector<std::int64_t> max_ghosts = group.gather(st.max_ghosts);
+    const std::vector<std::int64_t> migrated = group.gather(st.migrated_out);
+    std::int64_t migrated_total = 0;
+    for (std::int64_t m : migrated) migrated_total += m;
+    return {{"ranks", mpi.size()},
+            {"threads_per_rank", threads},
+            {"decomposition", "slabs by particle count"},
+            {"axis", dom.slabs().axis == 0 ? "x" : "y"},
+            {"cuts_m", dom.slabs().cuts},
+            {"owned_particles_per_rank", dom.owned_counts()},
+            {"ghosts_per_rank", ghosts},
+            {"max_ghosts_per_rank", max_ghosts},
+            {"imbalance", dom.imbalance()},
+            {"imbalance_definition", "max over ranks of owned particles / mean - 1, at the last neighbour-list build"},
+            {"neighbour_list_builds", st.builds},
+            {"rebalances", st.rebalances},
+            {"rebalance_threshold", a.decomposition.rebalance_threshold},
+            {"rebalance_every_builds", a.decomposition.rebalance_every_builds},
+            {"migrated_particles", migrated_total},
+            {"halo_refreshes", st.halo_refreshes}};
+  };
+  const sph::RunResult r = sph::run_simulation(scene, counts, *d.engine, directory.get(), run_options);
+  if (!r.completed) {
+    if (root)
+      std::fprintf(stderr, "sph-mpi: run FAILED: %s\nsph-mpi: partial outputs in %s are marked incomplete (see FAILED)\n",
+                   r.message.c_str(), dir_path.c_str());
+    return r.status == sph::RunStatus::unstable ? kExitUnstable : kExitFailed;
+  }
+  if (root) {
+    std::printf("sph-mpi: finished '%s' on %d ranks in %.1f s (%.3g particle-steps/s)\n", scene.name.c_str(),
+                mpi.size(), r.summary["performance"]["wall_seconds"].get<double>(),
+                r.summary["performance"]["particle_steps_per_second"].get<double>());
+    for (const auto& b : r.summary["bodies"])
+      std::printf("  %s: peak axial force %.2f N at t = %.2f ms; max penetration depth %.2f mm at t = %.2f ms; "
+                  "final depth %.2f mm\n",
+                  b["name"].get<std::string>().c_str(), b["peak_axial_force_n"].get<double>(),
+                  1e3 * b["peak_axial_force_time_s"].get<double>(), 1e3 * b["max_penetration_depth_m"].get<double>(),
+                  1e3 * b["max_penetration_depth_time_s"].get<double>(),
+                  1e3 * b["final_penetration_depth_m"].get<double>());
+    std::printf("  energy-balance error: %.3g (relative)\n  summary: %s/summary.json\n",
+                r.summary["energy"]["balance_error_relative"].get<double>(), dir_path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sph::distributed::MpiSession mpi(&argc, &argv);
+  CLI::App app{"Footpad-on-regolith SPH on several MPI ranks (the CPU engine, slab decomposition)"};
+  app.require_subcommand(1);
+  Arguments a;
+  CLI::App* run_command = app.add_subcommand("run", "Run a scene decomposed over the MPI ranks (mpirun -np N sph-mpi run ...)");
+  run_command->add_option("scene", a.scene_path, "Scene file (YAML); see data/scenes/README.md");
+  run_command->add_option("-o,--output", a.output, "New output directory (default: runs/<scene>-<time>)");
+  run_command->add_option("--engine", a.engine, "Engine: cpu (the only one that runs decomposed)");
+  run_command->add_option("--threads", a.threads, "OpenMP threads per rank (default: the host's cores / its ranks)")
+      ->check(CLI::Range(0, 4096));
+  run_command->add_flag("-q,--quiet", a.quiet, "No progress line");
+  run_command->add_option("--restart", a.restart, "Not available for decomposed runs (no checkpoints)");
+  run_command->add_option("--rebalance-threshold", a.decomposition.rebalance_threshold,
+                          "Recut the slabs at a neighbour-list build when max/mean owned particles - 1 exceeds this "
+                          "(default 0.05)")
+      ->check(CLI::Range(0.0, 1e6));
+  run_command->add_option("--rebalance-every-builds", a.decomposition.rebalance_every_builds,
+                          "Also recut every this many builds (default 0: only by the threshold)")
+      ->check(CLI::Range(0, 1000000000));
+  run_command->footer("Exit status (every rank): 0 done; 1 failed; 2 bad input, nothing run; 5 stopped by the watchdog.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Every rank parses the same arguments; rank 0 speaks.
+    if (mpi.rank() == 0) return app.exit(e);
+    return e.get_exit_code();
+  }
+  try {
+    return run(mpi, a);
+  } catch (const std::exception& e) {
+    sph::distributed::MpiSession::abort(e.what(), kExitFailed);
+  }
+}

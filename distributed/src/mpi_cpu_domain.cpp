@@ -1,0 +1,318 @@
+#include "sph/distributed/mpi_cpu_domain.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "sph/distributed/mpi_session.hpp"
+#include "sph/reference/cpu_engine.hpp"
+
+namespace sph::distributed {
+
+namespace {
+
+using reference::CpuEngine;
+using reference::HaloStage;
+
+constexpr int kTagMigrate = 101, kTagHalo = 102, kTagRefresh = 103;
+
+template <class V>
+using value_of = typename std::decay_t<V>::value_type;
+
+/// Bytes of one particle record of the fields `visit` lists (visit(f) calls f(name, vector&)).
+template <class Visit>
+std::size_t record_bytes(Visit&& visit) {
+  std::size_t b = 0;
+  visit([&](const char*, auto& v) { b += sizeof(value_of<decltype(v)>); });
+  return b;
+}
+
+/// Records of particles `indices`, one after the other (field after field within a record).
+template <class Visit>
+void pack(Visit&& visit, const std::vector<std::uint32_t>& indices, std::size_t record, unsigned char* out) {
+  std::size_t offset = 0;
+  visit([&](const char*, auto& v) {
+    using T = value_of<decltype(v)>;
+    for (std::size_t k = 0; k < indices.size(); ++k) std::memcpy(out + k * record + offset, &v[indices[k]], sizeof(T));
+    offset += sizeof(T);
+  });
+}
+
+/// `count` records into slots first .. first + count.
+template <class Visit>
+void unpack(Visit&& visit, const unsigned char* in, std::size_t count, std::size_t record, std::size_t first) {
+  std::size_t offset = 0;
+  visit([&](const char*, auto& v) {
+    using T = value_of<decltype(v)>;
+    for (std::size_t k = 0; k < count; ++k) std::memcpy(&v[first + k], in + k * record + offset, sizeof(T));
+    offset += sizeof(T);
+  });
+}
+
+int message_size(std::size_t bytes) {
+  if (bytes > static_cast<std::size_t>(INT_MAX))
+    throw std::runtime_error("sph-mpi: a message between two ranks exceeds 2 GiB (use more ranks)");
+  return static_cast<int>(bytes);
+}
+
+/// A point-to-point exchange of particle records between the ranks that have something for each
+/// other: post() packs and sends (the send buffers are copies: the arrays may change before
+/// finish()), finish() waits and unpacks into the given slots.
+class RecordExchange {
+ public:
+  template <class Visit>
+  void post(MPI_Comm comm, int tag, Visit&& visit, const std::vector<std::vector<std::uint32_t>>& send,
+            const std::vector<std::size_t>& receive_counts) {
+    record_ = record_bytes(visit);
+    const std::size_t ranks = send.size();
+    in_.assign(ranks, {});
+    out_.assign(ranks, {});
+    counts_ = receive_counts;
+    for (std::size_t s = 0; s < ranks; ++s) {
+      if (counts_[s] == 0) continue;
+      in_[s].resize(counts_[s] * record_);
+      requests_.emplace_back();
+      MPI_Irecv(in_[s].data(), message_size(in_[s].size()), MPI_BYTE, static_cast<int>(s), tag, comm,
+                &requests_.back());
+    }
+    for (std::size_t s = 0; s < ranks; ++s) {
+      if (send[s].empty()) continue;
+      out_[s].resize(send[s].size() * record_);
+      pack(visit, send[s], record_, out_[s].data());
+      requests_.emplace_back();
+      MPI_Isend(out_[s].data(), message_size(out_[s].size()), MPI_BYTE, static_cast<int>(s), tag, comm,
+                &requests_.back());
+    }
+  }
+  template <class Visit>
+  void finish(Visit&& visit, const std::vector<std::size_t>& first_slot) {
+    MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+    requests_.clear();
+    for (std::size_t s = 0; s < in_.size(); ++s)
+      if (counts_[s] > 0) unpack(visit, in_[s].data(), counts_[s], record_, first_slot[s]);
+  }
+
+ private:
+  std::size_t record_ = 0;
+  std::vector<std::vector<unsigned char>> in_, out_;
+  std::vector<std::size_t> counts_;
+  std::vector<MPI_Request> requests_;
+};
+
+/// receive[s] = what rank s sends here, from send[s'] = what this rank sends to s'.
+std::vector<std::size_t> exchange_counts(MPI_Comm comm, const std::vector<std::vector<std::uint32_t>>& send) {
+  const std::size_t ranks = send.size();
+  std::vector<std::int64_t> out(ranks), in(ranks);
+  for (std::size_t s = 0; s < ranks; ++s) out[s] = static_cast<std::int64_t>(send[s].size());
+  MPI_Alltoall(out.data(), 1, MPI_INT64_T, in.data(), 1, MPI_INT64_T, comm);
+  std::vector<std::size_t> r(ranks);
+  for (std::size_t s = 0; s < ranks; ++s) r[s] = static_cast<std::size_t>(in[s]);
+  return r;
+}
+
+const std::vector<double>& axis_coordinates(const ParticleSet& p, int axis) { return axis == 0 ? p.x : p.y; }
+
+}  // namespace
+
+MpiCpuDomain::MpiCpuDomain(MPI_Comm comm, SlabDecomposition slabs, DecompositionOptions options)
+    : comm_(comm), slabs_(std::move(slabs)), options_(options) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  if (slabs_.parts() != size_)
+    throw std::invalid_argument("MpiCpuDomain: " + std::to_string(slabs_.parts()) + " slabs for " +
+                                std::to_string(size_) + " ranks");
+  send_lists_.assign(static_cast<std::size_t>(size_), {});
+  recv_counts_.assign(static_cast<std::size_t>(size_), 0);
+  recv_first_.assign(static_cast<std::size_t>(size_), 0);
+}
+
+SlabDecomposition MpiCpuDomain::initial(const ParticleSet& all, int axis, int parts) {
+  SlabDecomposition d;
+  d.axis = axis;
+  d.cuts = cuts_by_count(axis_coordinates(all, axis), parts);
+  return d;
+}
+
+ParticleSet MpiCpuDomain::take_slab(const ParticleSet& all, const SlabDecomposition& slabs, int rank) {
+  const std::vector<double>& c = axis_coordinates(all, slabs.axis);
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (slabs.owner(c[i]) == rank) mine.push_back(i);
+  ParticleSet out;
+  out.resize(mine.size());
+  ParticleSet& o = out;
+  const ParticleSet& a = all;
+  auto copy = [&mine](auto& to, const auto& from) {
+    for (std::size_t k = 0; k < mine.size(); ++k) to[k] = from[mine[k]];
+  };
+  copy(o.x, a.x); copy(o.y, a.y); copy(o.z, a.z); copy(o.vx, a.vx); copy(o.vy, a.vy); copy(o.vz, a.vz);
+  copy(o.mass, a.mass); copy(o.density, a.density);
+  copy(o.sxx, a.sxx); copy(o.syy, a.syy); copy(o.szz, a.szz); copy(o.sxy, a.sxy); copy(o.syz, a.syz); copy(o.sxz, a.sxz);
+  copy(o.plastic_strain, a.plastic_strain); copy(o.kind, a.kind); copy(o.body_id, a.body_id); copy(o.id, a.id);
+  copy(o.body_rx, a.body_rx); copy(o.body_ry, a.body_ry); copy(o.body_rz, a.body_rz);
+  return out;
+}
+
+void MpiCpuDomain::sum(double* values, std::size_t k) { sum_in_rank_order(comm_, values, k); }
+
+void MpiCpuDomain::max(double* values, std::size_t k) { max_over_ranks(comm_, values, k); }
+
+std::size_t MpiCpuDomain::global_particle_count(std::size_t owned) {
+  std::int64_t n = static_cast<std::int64_t>(owned);
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT64_T, MPI_SUM, comm_);
+  return static_cast<std::size_t>(n);
+}
+
+double MpiCpuDomain::imbalance() const {
+  if (owned_counts_.empty()) return 0.0;
+  double total = 0, most = 0;
+  for (std::int64_t c : owned_counts_) {
+    total += static_cast<double>(c);
+    most = std::max(most, static_cast<double>(c));
+  }
+  return total > 0 ? most / (total / static_cast<double>(owned_counts_.size())) - 1.0 : 0.0;
+}
+
+void MpiCpuDomain::migrate(CpuEngine& engine) {
+  const std::size_t n = engine.owned_count();
+  const std::size_t ranks = static_cast<std::size_t>(size_);
+  std::vector<int> destination(n);
+  auto assign = [&] {
+    const std::vector<double>& c = axis_coordinates(engine.particles(), slabs_.axis);
+    std::vector<std::int64_t> counts(ranks, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      destination[i] = slabs_.owner(c[i]);
+      ++counts[static_cast<std::size_t>(destination[i])];
+    }
+    MPI_Allreduce(MPI_IN_PLACE, counts.data(), size_, MPI_INT64_T, MPI_SUM, comm_);
+    owned_counts_ = counts;  // after this migration
+  };
+  assign();
+  ++stats_.builds;
+  const bool periodic = options_.rebalance_every_builds > 0 && stats_.builds % options_.rebalance_every_builds == 0;
+  if (size_ > 1 && (imbalance() > options_.rebalance_threshold || periodic)) {
+    slabs_.cuts = cuts_by_count(comm_, std::vector<double>(axis_coordinates(engine.particles(), slabs_.axis).begin(),
+                                                           axis_coordinates(engine.particles(), slabs_.axis).begin() +
+                                                               static_cast<std::ptrdiff_t>(n)),
+                                size_);
+    ++stats_.rebalances;
+    assign();
+  }
+  std::vector<std::vector<std::uint32_t>> send(ranks);
+  std::vector<std::uint32_t> keep;
+  keep.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (destination[i] == rank_)
+      keep.push_back(static_cast<std::uint32_t>(i));
+    else
+      send[static_cast<std::size_t>(destination[i])].push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::vector<std::size_t> receive = exchange_counts(comm_, send);
+  auto all_fields = [&engine](auto&& f) { engine.for_each_particle_field(f); };
+  RecordExchange x;
+  x.post(comm_, kTagMigrate, all_fields, send, receive);
+  // The particles that stay keep their order, then come the arrivals by source rank.
+  if (keep.size() != n)
+    engine.for_each_particle_field([&keep](const char*, auto& v) {
+      for (std::size_t k = 0; k < keep.size(); ++k) v[k] = v[keep[k]];
+    });
+  std::vector<std::size_t> first(ranks, 0);
+  std::size_t total = keep.size();
+  for (std::size_t s = 0; s < ranks; ++s) {
+    first[s] = total;
+    total += receive[s];
+  }
+  engine.resize_particles(total, total);
+  x.finish(all_fields, first);
+  stats_.migrated_out += static_cast<std::int64_t>(n - keep.size());
+}
+
+void MpiCpuDomain::build_halo(CpuEngine& engine) {
+  const std::size_t n = engine.owned_count();
+  const std::size_t ranks = static_cast<std::size_t>(size_);
+  const double w = engine.search_radius();
+  const std::vector<double>& c = axis_coordinates(engine.particles(), slabs_.axis);
+  for (auto& l : send_lists_) l.clear();
+  // Rank s needs particle i if i is within w of its slab: s in [owner(c - w), owner(c + w)].
+  for (std::size_t i = 0; i < n; ++i) {
+    const int s0 = slabs_.owner(c[i] - w), s1 = slabs_.owner(c[i] + w);
+    for (int s = s0; s <= s1; ++s)
+      if (s != rank_) send_lists_[static_cast<std::size_t>(s)].push_back(static_cast<std::uint32_t>(i));
+  }
+  recv_counts_ = exchange_counts(comm_, send_lists_);
+  std::size_t total = n;
+  for (std::size_t s = 0; s < ranks; ++s) {
+    recv_first_[s] = total;
+    total += recv_counts_[s];
+  }
+  engine.resize_particles(total, n);
+  auto all_fields = [&engine](auto&& f) { engine.for_each_particle_field(f); };
+  RecordExchange x;
+  x.post(comm_, kTagHalo, all_fields, send_lists_, recv_counts_);
+  x.finish(all_fields, recv_first_);
+  stats_.ghosts = static_cast<std::int64_t>(total - n);
+  stats_.max_ghosts = std::max(stats_.max_ghosts, stats_.ghosts);
+}
+
+void MpiCpuDomain::refresh(CpuEngine& engine, HaloStage stage) {
+  auto fields = [&engine, stage](auto&& f) { engine.for_each_halo_field(stage, f); };
+  RecordExchange x;
+  x.post(comm_, kTagRefresh, fields, send_lists_, recv_counts_);
+  x.finish(fields, recv_first_);
+  ++stats_.halo_refreshes;
+}
+
+InstabilityReport MpiCpuDomain::agree_on_instability(const InstabilityReport& local) {
+  // Bodies are the same on every rank: a body report is everyone's. Else the worst problem
+  // and, among equals, the lowest generation id, wherever it is.
+  std::int64_t mine[3] = {local.body >= 0 ? -1 : (local.subject.empty() ? 99 : local.problem_order),
+                          local.subject.empty() ? std::numeric_limits<std::int64_t>::max() : local.particle_id,
+                          static_cast<std::int64_t>(local.bad_particles)};
+  std::vector<std::int64_t> all(3 * static_cast<std::size_t>(size_));
+  MPI_Allgather(mine, 3, MPI_INT64_T, all.data(), 3, MPI_INT64_T, comm_);
+  int chosen = 0;
+  std::int64_t bad = 0;
+  for (int r = 0; r < size_; ++r) {
+    const std::int64_t* a = &all[3 * static_cast<std::size_t>(r)];
+    const std::int64_t* b = &all[3 * static_cast<std::size_t>(chosen)];
+    if (a[0] < b[0] || (a[0] == b[0] && a[1] < b[1])) chosen = r;
+    bad += a[2];
+  }
+  InstabilityReport r = local;
+  r.subject = broadcast_text(comm_, local.subject, chosen);
+  r.problem = broadcast_text(comm_, local.problem, chosen);
+  double numbers[6] = {local.position.x, local.position.y, local.position.z,
+                       local.velocity.x, local.velocity.y, local.velocity.z};
+  MPI_Bcast(numbers, 6, MPI_DOUBLE, chosen, comm_);
+  std::int64_t ints[3] = {local.particle_id, local.body, local.problem_order};
+  MPI_Bcast(ints, 3, MPI_INT64_T, chosen, comm_);
+  r.position = {numbers[0], numbers[1], numbers[2]};
+  r.velocity = {numbers[3], numbers[4], numbers[5]};
+  r.particle_id = ints[0];
+  r.body = static_cast<int>(ints[1]);
+  r.problem_order = static_cast<int>(ints[2]);
+  r.bad_particles = static_cast<std::size_t>(bad);
+  r.message = describe_instability(r);
+  return r;
+}
+
+DistributedCpuEngine make_distributed_cpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
+                                                 reference::CpuEngineOptions engine_options, DecompositionOptions options,
+                                                 const SlabDecomposition* slabs) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const SlabDecomposition d =
+      slabs != nullptr ? *slabs : MpiCpuDomain::initial(all, longest_horizontal_axis(scene), size);
+  DistributedCpuEngine out;
+  out.domain = std::make_unique<MpiCpuDomain>(comm, d, options);
+  engine_options.domain = out.domain.get();
+  out.engine = std::make_unique<reference::CpuEngine>(scene, MpiCpuDomain::take_slab(all, d, rank), engine_options);
+  return out;
+}
+
+}  // namespace sph::distributed
