@@ -92,7 +92,7 @@ TEST(SceneShipped, EveryShippedSceneLoads) {
       ++n;
     }
   }
-  EXPECT_EQ(n, 13u);  // 7 paper cases + hemisphere, 3 small, 2 tiny
+  EXPECT_EQ(n, 15u);  // 7 paper cases + hemisphere, 4 small, 3 tiny
 }
 
 TEST(SceneShipped, PaperCasesAreTable3) {
@@ -177,6 +177,7 @@ TEST(SceneBroken, EachFailsNamingTheKeyAndTheAllowedValues) {
       {"dilatancy-above-friction.yaml",
        {"material.dilatancy_angle_deg", "allowed: 0 <= dilatancy_angle_deg <= 40 (friction_angle_deg)"}},
       {"bodies-overlap.yaml", {"bodies[1].position_xy_m", "overlaps bodies[0] 'pad-a'"}},
+      {"pads-overlap.yaml", {"bodies[0].pad_offsets_m[1]", "pad 1 of body 'lander' overlaps pad 0"}},
       {"several-errors.yaml", {"material.poison_ratio", "did you mean 'poisson_ratio'?"}},
   };
   const auto files = yaml_files(kScenes / "broken");
@@ -410,6 +411,41 @@ TEST(SceneCrossField, DilatancyBodiesAndNames) {
     many += "  - name: b" + std::to_string(i) + "\n    diameter_m: 0.05\n    height_m: 0.025\n    initial_gap_m: " +
             std::to_string(0.03 * i) + "\n";
   expect_single(with("  - name: footpad\n", many), "bodies", "allowed: at most 16");
+}
+
+TEST(SceneCrossField, PadsOfALander) {
+  // kMinimal's bed is 0.25 x 0.25; pads of 0.083 m at +-0.06 fit on it.
+  const std::string square = "  - name: footpad\n    pad_offsets_m: [[-0.06, -0.06], [0.06, -0.06], [-0.06, 0.06], [0.06, 0.06]]\n";
+  const Scene s = load_scene_from_string(with("  - name: footpad\n", square), "t");
+  ASSERT_EQ(s.bodies[0].pad_offsets_m.size(), 4u);
+  EXPECT_EQ(s.bodies[0].pad_offsets_m[3][0], 0.06);
+  EXPECT_EQ(s.bodies[0].pad_offsets_m[1][1], -0.06);
+  // The default is one pad on the axis.
+  EXPECT_EQ(load_scene_from_string(kMinimal, "t").bodies[0].pad_offsets_m,
+            (std::vector<std::array<double, 2>>{{0.0, 0.0}}));
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    pad_offsets_m: [[-0.03, 0.0], [0.03, 0.0]]\n"),
+                "bodies[0].pad_offsets_m[1]", "pad 1 of body 'footpad' overlaps pad 0 (axis distance 0.06)");
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    pad_offsets_m: [[-0.1, 0.0], [0.1, 0.0]]\n"),
+                "bodies[0].position_xy_m", "pad 0 of body 'footpad' at [0.025, 0.125]");
+  // Three pads on a right angle: x and y are not principal axes of the group.
+  expect_single(with("  - name: footpad\n",
+                     "  - name: footpad\n    pad_offsets_m: [[-0.045, -0.045], [0.045, -0.045], [-0.045, 0.045]]\n"),
+                "bodies[0].pad_offsets_m", "must be principal axes");
+  // An equilateral triangle is fine (isotropic in the plane).
+  EXPECT_NO_THROW(load_scene_from_string(
+      with("  - name: footpad\n",
+           "  - name: footpad\n    pad_offsets_m: [[0.0, 0.06], [-0.05196152422706632, -0.03], [0.05196152422706632, -0.03]]\n"),
+      "t"));
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    pad_offsets_m: []\n"), "bodies[0].pad_offsets_m",
+                "expected a list of one or more [x, y] pad axes");
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    pad_offsets_m: [[0.0, 0.0, 0.0]]\n"),
+                "bodies[0].pad_offsets_m[0]", "expected a list of 2 numbers [x, y], got 3 items");
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    pad_offsets_m: [[0.0, .nan]]\n"),
+                "bodies[0].pad_offsets_m[0][1]", "must be a finite number");
+  // A second body next to one of the pads.
+  const std::string lander_and_pad =
+      square + "  - name: other\n    diameter_m: 0.05\n    position_xy_m: [0.2, 0.2]\n";
+  expect_single(with("  - name: footpad\n", lander_and_pad), "bodies[1].position_xy_m", "overlaps bodies[0] 'footpad'");
 }
 
 TEST(SceneCrossField, BedAtLeastFourSpacings) {

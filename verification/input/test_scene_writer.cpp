@@ -59,6 +59,7 @@ void expect_same(const Scene& a, const Scene& b) {
     EXPECT_EQ(p.angular_velocity_rad_s, q.angular_velocity_rad_s);
     EXPECT_EQ(p.motion, q.motion);
     EXPECT_EQ(p.particle_layers, q.particle_layers);
+    EXPECT_EQ(p.pad_offsets_m, q.pad_offsets_m);
   }
   EXPECT_EQ(a.run.end_time_s, b.run.end_time_s);
   EXPECT_EQ(a.run.timeseries_every_steps, b.run.timeseries_every_steps);
@@ -96,7 +97,7 @@ std::vector<fs::path> shipped_scenes() {
 
 TEST(SceneResolved, EveryShippedSceneRoundTrips) {
   const auto files = shipped_scenes();
-  EXPECT_EQ(files.size(), 13u);
+  EXPECT_EQ(files.size(), 15u);
   for (const fs::path& p : files) {
     SCOPED_TRACE(p.string());
     expect_round_trip(load_scene(p.string()));
@@ -116,7 +117,7 @@ TEST(SceneResolved, WritesEveryKey) {
         "bed_size_m: [0.16, 0.16, 0.08]", "wall_layers: auto", "bodies:", "- name: footpad", "shape: cylinder",
         "diameter_m: 0.083", "height_m: 0.05", "mass_kg: 1.5", "initial_gap_m: 0.002",
         "position_xy_m: [0.08, 0.08]", "velocity_m_s: [0.0, 0.0, -4.0]", "angular_velocity_rad_s: [0.0, 0.0, 0.0]",
-        "motion: vertical", "particle_layers: auto", "run:", "end_time_s: 0.004", "timeseries_every_steps: 1",
+        "motion: vertical", "particle_layers: auto", "pad_offsets_m: [[0.0, 0.0]]", "run:", "end_time_s: 0.004", "timeseries_every_steps: 1",
         "snapshot_every_steps: 0", "max_steps: 0", "progress_every_seconds: 2", "checkpoint_every_steps: 0",
         "checkpoint_every_wall_seconds: 600.0", "checkpoints_kept: 2", "runaway_speed_m_s: 0.0"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " not in:\n" << text;

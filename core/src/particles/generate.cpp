@@ -3,9 +3,10 @@
 //    [0, Lx] x [0, Ly] x [0, Lz]; the bed surface is z = Lz;
 //  - walls: the same lattice continued for `wall_layers` layers below the floor and
 //    beside the four sides, up to the bed surface (the top is free);
-//  - bodies: a lattice of spacing dp in the body frame, centred on the axis, keeping the
-//    points within `particle_layers` dp of the body surface (a shell thick enough to fill
-//    the kernel support; the interior never meets soil).
+//  - bodies: a lattice of spacing dp in the body frame, centred on the axis (on each pad's
+//    axis for a body of several pads), keeping the points within `particle_layers` dp of the
+//    body surface (a shell thick enough to fill the kernel support; the interior never meets
+//    soil).
 #include "sph/particles/generate.hpp"
 
 #include <cmath>
@@ -54,14 +55,17 @@ void for_each_body_particle(const Scene& s, const BodyParams& b, F&& f) {
   const double shell = s.resolved_body_layers(b) * dp;
   const long nr = static_cast<long>(std::ceil(g.radius / dp));
   const long nz = static_cast<long>(std::ceil(g.height / dp));
-  for (long k = 0; k < nz; ++k)
-    for (long j = -nr; j < nr; ++j)
-      for (long i = -nr; i < nr; ++i) {
-        const Vec3<double> p{(static_cast<double>(i) + 0.5) * dp, (static_cast<double>(j) + 0.5) * dp,
-                             (static_cast<double>(k) + 0.5) * dp};
-        const double d = g.depth(p);
-        if (d > 0.0 && d <= shell) f(p);
-      }
+  // A lattice centred on each pad's axis (pads do not overlap: each point belongs to one).
+  for (const Vec3<double>& pad : g.pads)
+    for (long k = 0; k < nz; ++k)
+      for (long j = -nr; j < nr; ++j)
+        for (long i = -nr; i < nr; ++i) {
+          const Vec3<double> p = pad + Vec3<double>{(static_cast<double>(i) + 0.5) * dp,
+                                                    (static_cast<double>(j) + 0.5) * dp,
+                                                    (static_cast<double>(k) + 0.5) * dp};
+          const double d = g.depth(p);
+          if (d > 0.0 && d <= shell) f(p);
+        }
 }
 
 }  // namespace

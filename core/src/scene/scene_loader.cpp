@@ -365,7 +365,21 @@ bool read_body(Reader& r, const YAML::Node& node, const std::string& path, BodyP
                    [&](const YAML::Node& v, const std::string& k) { r.numbers(v, k, b.angular_velocity_rad_s); }),
            r.enum_field("motion", b.motion),
            r.block("particle_layers", false,
-                   [&](const YAML::Node& v, const std::string& k) { r.layers(v, k, b.particle_layers); })});
+                   [&](const YAML::Node& v, const std::string& k) { r.layers(v, k, b.particle_layers); }),
+           r.block("pad_offsets_m", false, [&](const YAML::Node& v, const std::string& k) {
+             // A list of [x, y] pairs: the pads' axes relative to position_xy_m.
+             if (!v.IsSequence() || v.size() == 0) {
+               r.fail(k, "expected a list of one or more [x, y] pad axes, e.g. [[-0.1, 0.0], [0.1, 0.0]], got " +
+                             describe(v));
+               return;
+             }
+             b.pad_offsets_m.assign(v.size(), {0.0, 0.0});
+             for (std::size_t i = 0; i < v.size(); ++i) {
+               const std::string ki = index_key(k, i);
+               r.lines[ki] = v[i].Mark().line >= 0 ? v[i].Mark().line : r.line_of(k);
+               r.numbers(v[i], ki, b.pad_offsets_m[i]);
+             }
+           })});
   return has_position;
 }
 

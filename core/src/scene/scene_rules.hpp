@@ -51,6 +51,8 @@ inline constexpr Bound kMass = left_open(0, 1e6);
 inline constexpr Bound kGap = closed(0, 100);
 inline constexpr Bound kVelocity = closed(-1000, 1000);
 inline constexpr Bound kAngularVelocity = closed(-1e4, 1e4);
+inline constexpr std::size_t kMaxPads = 16;
+inline constexpr Bound kPadOffset = closed(-100, 100);
 inline constexpr double kDiameterMinSpacings = 8;      // diameter_m >= 8 dp
 inline constexpr double kHeightMinSpacings = 4;        // height_m >= 4 dp
 // run (integers; Scene stores them as int, hence INT_MAX for max_steps)

@@ -136,6 +136,8 @@ class Checker {
     issues_.push_back({key, std::move(message)});
     bad_.insert(key);
   }
+  /// Marks `key` failed without a message of its own (one of its items has one).
+  void fail_quietly(const std::string& key) { bad_.insert(key); }
   /// Finite and inside `b`; `extra` is appended to the allowed range in the message.
   void range(const std::string& key, double v, const Bound& b, const std::string& extra = "") {
     if (!ok(key)) return;
@@ -259,6 +261,16 @@ void check_body_fields(Checker& c, const Scene& s, std::size_t i) {
   c.finite(k("position_xy_m"), b.position_xy_m);  // its range is the bed (cross rule below)
   c.range(k("velocity_m_s"), b.velocity_m_s, kVelocity);
   c.range(k("angular_velocity_rad_s"), b.angular_velocity_rad_s, kAngularVelocity);
+  if (c.ok(k("pad_offsets_m"))) {
+    if (b.pad_offsets_m.empty() || b.pad_offsets_m.size() > kMaxPads)
+      c.fail(k("pad_offsets_m"), std::to_string(b.pad_offsets_m.size()) + " pads; allowed: 1 to " +
+                                     std::to_string(kMaxPads));
+    for (std::size_t p = 0; p < b.pad_offsets_m.size() && p < kMaxPads; ++p) {
+      const std::string key = k("pad_offsets_m") + "[" + std::to_string(p) + "]";
+      c.range(key, b.pad_offsets_m[p], kPadOffset);
+      if (!c.ok(key)) c.fail_quietly(k("pad_offsets_m"));
+    }
+  }
   // The nose of a hemisphere_nosed body is a hemisphere of radius diameter/2 (SPEC.md section 2).
   if (b.shape == BodyShape::hemisphere_nosed && c.ok(k("height_m")) && c.ok(k("diameter_m")) &&
       c.ok(k("shape")) && b.height_m < 0.5 * b.diameter_m)
@@ -329,12 +341,57 @@ void check_cross_fields(Checker& c, const Scene& s) {
                  "; a body needs diameter_m >= 8 and height_m >= 4 particle spacings); allowed: "
                  "0 < particle_spacing_m <= min(diameter_m/8, height_m/4) = " + format_approx(dp_max));
     }
-    // The footprint circle lies on the bed: d/2 <= x <= bed_x - d/2, same for y.
-    if (c.ok(k("position_xy_m")) && c.ok(k("diameter_m")) && c.ok("domain.bed_size_m[0]") &&
-        c.ok("domain.bed_size_m[1]")) {
+    const bool pads_ok = c.ok(k("pad_offsets_m"));
+    const std::size_t pads = pads_ok ? b.pad_offsets_m.size() : 0;
+    auto pad_key = [&](std::size_t p) { return k("pad_offsets_m") + "[" + std::to_string(p) + "]"; };
+    // Pads of one body apart (their axes at least a diameter apart), and the body's x and y axes
+    // principal axes of the pad group (the rigid-body update takes a diagonal inertia, so the
+    // product of inertia sum (x - xc)(y - yc) over the pads must vanish: e.g. a layout symmetric
+    // about x or y through its centre).
+    if (pads_ok && c.ok(k("diameter_m")) && pads > 1) {
+      for (std::size_t p = 0; p < pads; ++p)
+        for (std::size_t q = 0; q < p; ++q) {
+          const double dist = std::hypot(b.pad_offsets_m[p][0] - b.pad_offsets_m[q][0],
+                                         b.pad_offsets_m[p][1] - b.pad_offsets_m[q][1]);
+          if (dist < b.diameter_m)
+            c.fail(pad_key(p), "pad " + std::to_string(p) + " of body '" + b.name + "' overlaps pad " +
+                                   std::to_string(q) + " (axis distance " + format_approx(dist) +
+                                   "); allowed: axis distance >= diameter_m = " + format_number(b.diameter_m));
+        }
+      if (c.ok(k("pad_offsets_m"))) {
+        double xc = 0, yc = 0;
+        for (const auto& o : b.pad_offsets_m) {
+          xc += o[0] / static_cast<double>(pads);
+          yc += o[1] / static_cast<double>(pads);
+        }
+        double product = 0, spread = 0;
+        for (const auto& o : b.pad_offsets_m) {
+          product += (o[0] - xc) * (o[1] - yc);
+          spread += (o[0] - xc) * (o[0] - xc) + (o[1] - yc) * (o[1] - yc);
+        }
+        if (std::fabs(product) > 1e-9 * spread)
+          c.fail(k("pad_offsets_m"), "the pads of body '" + b.name + "' have a product of inertia (sum over the pads "
+                                     "of (x - xc)(y - yc) = " + format_approx(product) +
+                                     " m^2): the body's x and y must be principal axes; allowed: a layout symmetric "
+                                     "about the x or the y axis through its centre, e.g. four pads on a square");
+      }
+    }
+    // The footprint circle of every pad lies on the bed: d/2 <= x <= bed_x - d/2, same for y.
+    for (std::size_t p = 0; p < std::max<std::size_t>(pads, 1) && c.ok(k("position_xy_m")) && c.ok(k("diameter_m")) &&
+                            c.ok("domain.bed_size_m[0]") && c.ok("domain.bed_size_m[1]") && pads_ok;
+         ++p) {
       const double r = 0.5 * b.diameter_m;
-      const double x = b.position_xy_m[0], y = b.position_xy_m[1];
-      if (x - r < 0 || x + r > bed[0] || y - r < 0 || y + r > bed[1]) {
+      const double x = b.position_xy_m[0] + (pads > 0 ? b.pad_offsets_m[p][0] : 0.0);
+      const double y = b.position_xy_m[1] + (pads > 0 ? b.pad_offsets_m[p][1] : 0.0);
+      if (pads > 1 && (x - r < 0 || x + r > bed[0] || y - r < 0 || y + r > bed[1])) {
+        c.fail(k("position_xy_m"),
+               "pad " + std::to_string(p) + " of body '" + b.name + "' at [" + format_approx(x) + ", " +
+                   format_approx(y) + "] (position_xy_m + pad_offsets_m[" + std::to_string(p) + "]) with diameter_m " +
+                   format_number(b.diameter_m) + " is not inside the bed [0, " + format_number(bed[0]) + "] x [0, " +
+                   format_number(bed[1]) + "]; allowed: every pad's footprint on the bed");
+        break;
+      }
+      if (pads <= 1 && (x - r < 0 || x + r > bed[0] || y - r < 0 || y + r > bed[1])) {
         auto interval = [r](double side, const char* axis) {
           return r > side - r ? std::string("none for ") + axis + " (diameter_m wider than the bed)"
                               : format_approx(r) + " <= " + axis + " <= " + format_approx(side - r);
@@ -353,9 +410,15 @@ void check_cross_fields(Checker& c, const Scene& s) {
                              c.ok(ko("diameter_m")) && c.ok(k("height_m")) && c.ok(ko("height_m")) &&
                              c.ok(k("initial_gap_m")) && c.ok(ko("initial_gap_m"));
       if (!inputs_ok) continue;
+      if (!c.ok(k("pad_offsets_m")) || !c.ok(ko("pad_offsets_m"))) continue;
       const bool same_height = b.initial_gap_m < o.initial_gap_m + o.height_m &&
                                o.initial_gap_m < b.initial_gap_m + b.height_m;
-      const double dist = std::hypot(b.position_xy_m[0] - o.position_xy_m[0], b.position_xy_m[1] - o.position_xy_m[1]);
+      // The closest pair of pads (one pad each for plain bodies).
+      double dist = INFINITY;
+      for (const auto& pb : b.pad_offsets_m)
+        for (const auto& po : o.pad_offsets_m)
+          dist = std::min(dist, std::hypot(b.position_xy_m[0] + pb[0] - o.position_xy_m[0] - po[0],
+                                           b.position_xy_m[1] + pb[1] - o.position_xy_m[1] - po[1]));
       const double min_dist = 0.5 * (b.diameter_m + o.diameter_m);
       if (same_height && dist < min_dist)
         c.fail(k("position_xy_m"), "body '" + b.name + "' overlaps bodies[" + std::to_string(j) + "] '" + o.name +

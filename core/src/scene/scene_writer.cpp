@@ -88,6 +88,10 @@ void write_body(Writer& w, const Scene& s, const BodyParams& b) {
   w.list("angular_velocity_rad_s", b.angular_velocity_rad_s);
   w.text("motion", to_string(b.motion));
   w.layers("particle_layers", b.particle_layers, s.resolved_body_layers(b));
+  w.key("pad_offsets_m");
+  w.out << YAML::Flow << YAML::BeginSeq;
+  for (const auto& o : b.pad_offsets_m) w.out << YAML::Flow << YAML::BeginSeq << yaml_double(o[0]) << yaml_double(o[1]) << YAML::EndSeq;
+  w.out << YAML::EndSeq;
   w.out << YAML::EndMap;
 }
 

@@ -73,6 +73,10 @@ struct BodyParams {
   std::array<double, 3> angular_velocity_rad_s = {0.0, 0.0, 0.0};
   BodyMotion motion = BodyMotion::vertical;
   int particle_layers = 0;                ///< shell thickness in dp; 0: ceil(2h / dp)
+  /// The body's pads: one of `shape`, diameter_m and height_m on each of these axes, [x, y]
+  /// relative to position_xy_m, all rigidly joined (a lander: four footpads on one rigid body).
+  /// mass_kg is the whole body's, spread uniformly over the pads. Default: one pad on the axis.
+  std::vector<std::array<double, 2>> pad_offsets_m = {{0.0, 0.0}};
 };
 
 struct RunParams {
