@@ -6,6 +6,8 @@
   column (momentum and the energy terms included) and every particle of every snapshot, within
   kRankCountRoundOff (verification/support/tolerances.hpp: the same sums in another order);
   each particle is in exactly one rank's piece; the XDMF index names every piece;
+- the full lander (tiny/lander-four-pads.yaml: four pads on one rigid body) on two ranks agrees
+  with one rank in the same way;
 - bad input (a broken scene, a missing file, an existing -o, --engine gpu, --restart) ends every
   rank with status 2 and one message, without hanging.
 
@@ -31,6 +33,7 @@ except ImportError as e:  # pragma: no cover
 
 MPIEXEC, SPH, SPH_MPI, SOURCE = sys.argv[1:5]
 SCENE = os.path.join(SOURCE, "data", "scenes", "tiny", "footpad-impact.yaml")
+LANDER = os.path.join(SOURCE, "data", "scenes", "tiny", "lander-four-pads.yaml")
 # verification/support/tolerances.hpp kRankCountRoundOff (the derivation is there).
 RANK_COUNT_ROUND_OFF = 1e-10
 TIMEOUT = 300
@@ -192,6 +195,24 @@ class SphMpi(unittest.TestCase):
                 with h5py.File(os.path.join(self.np2, path), "r") as h:
                     self.assertEqual(h[dataset].shape, (n, 3))
             self.assertEqual(count, total)
+
+    def test_the_lander_on_two_ranks_agrees_with_one(self):
+        one, two = os.path.join(self.tmp, "lander-sph"), os.path.join(self.tmp, "lander-np2")
+        r = subprocess.run([SPH, "run", LANDER, "-o", one, "--engine", "cpu", "-q", "--threads", "1"],
+                           capture_output=True, text=True, timeout=TIMEOUT)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = mpirun(2, "run", LANDER, "-o", two, "-q", "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        s, t = self.summary(one), self.summary(two)
+        self.assertEqual(s["particles"]["body"], t["particles"]["body"])
+        for key in ("peak_axial_force_n", "max_penetration_depth_m"):
+            a, b = s["bodies"][0][key], t["bodies"][0][key]
+            self.assertLessEqual(abs(a - b), RANK_COUNT_ROUND_OFF * abs(a), f"lander {key}: 1 rank {a}, 2 ranks {b}")
+        # The cut runs between the pads (x = 0.18 m): each rank owns two of them.
+        self.assertEqual(len(t["distributed"]["cuts_m"]), 1)
+        self.assertAlmostEqual(t["distributed"]["cuts_m"][0], 0.18, delta=1e-12)
+        ids, _ = read_particles(snapshot_files(two)[0])
+        self.assertEqual(len(ids), s["particles"]["total"])
 
     def test_bad_input_ends_every_rank_with_status_2_and_one_message(self):
         existing = self.np2  # not empty: refused as an output directory
