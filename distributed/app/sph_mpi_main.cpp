@@ -1,12 +1,13 @@
 // sph-mpi: `sph run` on several MPI ranks (distributed/README.md).
 //   mpirun -np N sph-mpi run SCENE [-o DIR] [--engine cpu] [--threads T] [-q]
 //                        [--rebalance-threshold X] [--rebalance-every-builds K]
+//   mpirun -np N sph-mpi run --restart DIR [SCENE] [--threads T] [-q]   (N: the ranks that wrote it)
 //
 // Every rank reads the scene and generates the particles, keeps its slab and runs the CPU
 // engine on it; rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
 // summary.json, the snapshot index), every rank its snapshot pieces. Exit status as `sph run`
-// (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input (nothing run);
-// 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
+// (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input or a refused restart
+// (nothing run); 4 interrupted after a checkpoint (resumable); 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
 // it was if another) and every rank exits without waiting for another.
 #include <unistd.h>
 
@@ -24,6 +25,7 @@
 #include "sph/distributed/mpi_cpu_domain.hpp"
 #include "sph/distributed/mpi_run_group.hpp"
 #include "sph/distributed/mpi_session.hpp"
+#include "sph/io/checkpoint_writer.hpp"
 #include "sph/io/run_directory.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
@@ -33,7 +35,7 @@
 
 namespace {
 
-constexpr int kExitFailed = 1, kExitBadInput = 2, kExitUnstable = 5;
+constexpr int kExitFailed = 1, kExitBadInput = 2, kExitInterrupted = 4, kExitUnstable = 5;
 
 double available_memory_bytes() {
   std::ifstream f("/proc/meminfo");
@@ -53,7 +55,7 @@ std::string default_output_directory(const std::string& scene_name) {
 
 void on_signal(int signal) {
   sph::request_stop(signal);
-  static const char text[] = "\nsph-mpi: stop requested: the ranks stop after this step (no checkpoint)\n";
+  static const char text[] = "\nsph-mpi: stop requested: the ranks finish the step and write a checkpoint\n";
   (void)!::write(STDERR_FILENO, text, sizeof text - 1);
 }
 
@@ -76,63 +78,22 @@ struct Arguments {
   sph::distributed::DecompositionOptions decomposition;
 };
 
-int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
-  sph::distributed::MpiRunGroup group(MPI_COMM_WORLD);
-  const bool root = mpi.rank() == 0;
-  // Requests the engine cannot honour: the same answer on every rank, no collective needed.
-  if (!a.restart.empty()) {
-    if (root)
-      std::fprintf(stderr, "sph-mpi: --restart: decomposed runs write no checkpoints yet, so none can be continued\n");
-    return kExitBadInput;
-  }
-  if (a.engine != "cpu") {
-    if (root)
-      std::fprintf(stderr, "sph-mpi: --engine %s: only the CPU engine runs decomposed (GPU ranks are not "
-                   "implemented); use --engine cpu, or sph run for one GPU\n", a.engine.c_str());
-    return kExitBadInput;
-  }
-  if (a.scene_path.empty()) {
-    if (root) std::fprintf(stderr, "sph-mpi: a scene file is required (sph run has the built-in default)\n");
-    return kExitBadInput;
-  }
-  // The scene, on every rank (each reads the file: a rank that cannot is named).
-  sph::Scene scene;
-  int status = 0;
-  std::string message;
-  try {
-    scene = sph::load_scene(a.scene_path);
-    // Memory on this host: every rank generates the whole bed once (about 2 ParticleSets of
-    // 170 bytes a particle while it takes its slab), then holds its slab and halo in the engine.
-    const int ranks = mpi.size();
-    const double engine_share =
-        sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio) / ranks * 1.5;
-    const double per_particle = (2 * 170.0 + engine_share) * mpi.local_size();
-    const double memory = available_memory_bytes();
-    sph::check_memory(scene, per_particle, memory > 0 ? 0.9 * memory : 1e18, "cpu-reference (per host, all its ranks)");
-  } catch (const sph::SceneError& e) {
-    status = kExitBadInput;
-    message = e.what();
-  } catch (const std::exception& e) {
-    status = kExitBadInput;
-    message = std::string("sph-mpi: ") + e.what();
-  }
-  if (agree(group, status, message) != 0) return kExitBadInput;
-  const std::string output = a.output.empty() ? default_output_directory(scene.name) : a.output;
-  // Every rank must name the same directory (the default has the time in it: rank 0's).
-  const std::string dir_path = sph::distributed::broadcast_text(MPI_COMM_WORLD, output, 0);
-  std::unique_ptr<sph::io::RunDirectory> directory;
-  status = 0;
-  message.clear();
-  if (root) {
-    try {
-      directory = std::make_unique<sph::io::RunDirectory>(sph::io::RunDirectory::create(dir_path));
-    } catch (const std::exception& e) {
-      status = kExitBadInput;
-      message = std::string("sph-mpi: ") + e.what();
-    }
-  }
-  if (agree(group, status, message) != 0) return kExitBadInput;
+/// Memory of this host for the run: every rank generates the whole bed once (about 2
+/// ParticleSets of 170 bytes a particle while it takes its slab), then holds its slab and halo
+/// in the engine. Throws SceneError over budget.
+void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi) {
+  const double engine_share =
+      sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio) / mpi.size() * 1.5;
+  const double per_particle = (2 * 170.0 + engine_share) * mpi.local_size();
+  const double memory = available_memory_bytes();
+  sph::check_memory(scene, per_particle, memory > 0 ? 0.9 * memory : 1e18, "cpu-reference (per host, all its ranks)");
+}
 
+/// Builds the engine, runs (or continues) the simulation, reports; the exit status (every rank).
+int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& group, const Arguments& a,
+            const sph::Scene& scene, const std::string& dir_path, sph::io::RunDirectory* directory,
+            const sph::io::Checkpoint* resume) {
+  const bool root = mpi.rank() == 0;
   const int threads = a.threads > 0 ? a.threads
                                     : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / mpi.local_size());
   const int axis = sph::distributed::longest_horizontal_axis(scene);
@@ -142,9 +103,9 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   const sph::ParticleCounts counts = sph::count_particles(scene);
   if (root)
     std::fprintf(stderr, "sph-mpi: scene '%s' (%s), %zu particles (%zu soil, %zu wall, %zu body)\nsph-mpi: %s\n"
-                 "sph-mpi: output: %s\n",
+                 "sph-mpi: %s: %s\n",
                  scene.name.c_str(), scene.source_path.c_str(), counts.total(), counts.soil, counts.wall, counts.body,
-                 note.c_str(), dir_path.c_str());
+                 note.c_str(), resume ? "continuing" : "output", dir_path.c_str());
   struct sigaction action {};
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
@@ -172,8 +133,9 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   sph::RunOptions run_options;
   run_options.output_directory = dir_path;
   run_options.quiet = a.quiet;
-  run_options.engine_choice_note = note;
+  run_options.engine_choice_note = resume ? "restart: " + note : note;
   run_options.group = &group;
+  run_options.resume_from = resume;
   run_options.summary_extras = [&]() -> nlohmann::json {
     const sph::distributed::MpiCpuDomain& dom = *d.domain;
     const sph::distributed::DecompositionStats& st = dom.stats();
@@ -199,7 +161,20 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
             {"migrated_particles", migrated_total},
             {"halo_refreshes", st.halo_refreshes}};
   };
-  const sph::RunResult r = sph::run_simulation(scene, counts, *d.engine, directory.get(), run_options);
+  const sph::RunResult r = sph::run_simulation(scene, counts, *d.engine, directory, run_options);
+  if (r.status == sph::RunStatus::interrupted) {
+    if (root) std::fprintf(stderr, "sph-mpi: %s\nsph-mpi: the run in %s is INTERRUPTED and resumable\n",
+                           r.message.c_str(), dir_path.c_str());
+    return kExitInterrupted;
+  }
+  // A continuation that could not set up leaves the directory INTERRUPTED, as it was (rank 0 knows).
+  int left_interrupted = root && directory != nullptr && directory->interrupted() ? 1 : 0;
+  MPI_Bcast(&left_interrupted, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!r.completed && left_interrupted) {
+    if (root) std::fprintf(stderr, "sph-mpi: %s\nsph-mpi: %s is left INTERRUPTED, as it was\n", r.message.c_str(),
+                           dir_path.c_str());
+    return kExitBadInput;
+  }
   if (!r.completed) {
     if (root)
       std::fprintf(stderr, "sph-mpi: run FAILED: %s\nsph-mpi: partial outputs in %s are marked incomplete (see FAILED)\n",
@@ -223,6 +198,136 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   return 0;
 }
 
+/// sph-mpi run --restart DIR [SCENE]: the unfinished decomposed run in DIR continues from its
+/// newest readable checkpoint, with as many ranks as wrote it.
+int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& group, const Arguments& a) {
+  const bool root = mpi.rank() == 0;
+  const std::string dir = a.restart;
+  if (!a.output.empty()) {
+    if (root) std::fprintf(stderr, "sph-mpi: --restart continues the run in its own directory; -o is not allowed with it\n");
+    return kExitBadInput;
+  }
+  int status = 0;
+  std::string message;
+  std::unique_ptr<sph::io::RunDirectory> directory;
+  if (root) {
+    try {
+      directory = std::make_unique<sph::io::RunDirectory>(sph::io::RunDirectory::open_unfinished(dir));
+    } catch (const std::exception& e) {
+      status = kExitBadInput;
+      message = std::string("sph-mpi: ") + e.what();
+    }
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  // Rank 0 picks the newest checkpoint that reads back; every rank then reads that one.
+  sph::io::Checkpoint checkpoint;
+  std::string chosen;
+  if (root) {
+    const std::vector<std::string> checkpoints = sph::io::list_checkpoints(dir);
+    for (auto it = checkpoints.rbegin(); it != checkpoints.rend() && chosen.empty(); ++it) {
+      try {
+        checkpoint = sph::io::read_checkpoint(*it);
+        chosen = *it;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "sph-mpi: warning: %s; trying an older checkpoint\n", e.what());
+      }
+    }
+    if (chosen.empty()) {
+      status = kExitBadInput;
+      message = checkpoints.empty() ? "sph-mpi: cannot restart '" + dir + "': it has no checkpoint (the run was stopped "
+                                      "before its first one, at step 0); remove the directory and start the run again"
+                                    : "sph-mpi: cannot restart '" + dir + "': none of its checkpoints can be read";
+    }
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  chosen = sph::distributed::broadcast_text(MPI_COMM_WORLD, chosen, 0);
+  const std::string scene_file = a.scene_path.empty() ? dir + "/scene.resolved.yaml" : a.scene_path;
+  sph::Scene scene;
+  try {
+    if (!root) checkpoint = sph::io::read_checkpoint(chosen);
+    scene = sph::load_scene(scene_file);
+    if (sph::resolved_scene_yaml(scene) != checkpoint.scene_yaml)
+      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': the scene '" + scene_file +
+                               "' is not the one checkpoint '" + chosen + "' was written with; a run continues only "
+                               "with its own scene");
+    const auto& ints = checkpoint.engine.data.integers;
+    if (checkpoint.engine.engine != "cpu-reference" || ints.count("ranks") == 0)
+      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by one process (" +
+                               checkpoint.engine.engine + " engine); continue it with sph run --restart " + dir);
+    if (ints.at("ranks") != mpi.size())
+      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by " +
+                               std::to_string(ints.at("ranks")) + " MPI ranks, this is " + std::to_string(mpi.size()) +
+                               "; continue it with mpirun -np " + std::to_string(ints.at("ranks")) +
+                               " sph-mpi run --restart " + dir);
+    check_host_memory(scene, mpi);
+  } catch (const std::exception& e) {
+    status = kExitBadInput;
+    message = e.what();
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  if (root) {
+    try {
+      directory->resume();
+    } catch (const std::exception& e) {
+      status = kExitBadInput;
+      message = "sph-mpi: cannot restart '" + dir + "': " + e.what();
+    }
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  if (root)
+    std::fprintf(stderr, "sph-mpi: continuing '%s' from %s (step %lld, run time %.9g s) on %d ranks\n", dir.c_str(),
+                 chosen.c_str(), static_cast<long long>(checkpoint.engine.step), checkpoint.engine.time_s, mpi.size());
+  return execute(mpi, group, a, scene, dir, directory.get(), &checkpoint);
+}
+
+int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
+  sph::distributed::MpiRunGroup group(MPI_COMM_WORLD);
+  const bool root = mpi.rank() == 0;
+  // Requests the engine cannot honour: the same answer on every rank, no collective needed.
+  if (a.engine != "cpu") {
+    if (root)
+      std::fprintf(stderr, "sph-mpi: --engine %s: only the CPU engine runs decomposed (GPU ranks are not "
+                   "implemented); use --engine cpu, or sph run for one GPU\n", a.engine.c_str());
+    return kExitBadInput;
+  }
+  if (!a.restart.empty()) return restart(mpi, group, a);
+  if (a.scene_path.empty()) {
+    if (root) std::fprintf(stderr, "sph-mpi: a scene file is required (sph run has the built-in default)\n");
+    return kExitBadInput;
+  }
+  // The scene, on every rank (each reads the file: a rank that cannot is named).
+  sph::Scene scene;
+  int status = 0;
+  std::string message;
+  try {
+    scene = sph::load_scene(a.scene_path);
+    check_host_memory(scene, mpi);
+  } catch (const sph::SceneError& e) {
+    status = kExitBadInput;
+    message = e.what();
+  } catch (const std::exception& e) {
+    status = kExitBadInput;
+    message = std::string("sph-mpi: ") + e.what();
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  const std::string output = a.output.empty() ? default_output_directory(scene.name) : a.output;
+  // Every rank must name the same directory (the default has the time in it: rank 0's).
+  const std::string dir_path = sph::distributed::broadcast_text(MPI_COMM_WORLD, output, 0);
+  std::unique_ptr<sph::io::RunDirectory> directory;
+  status = 0;
+  message.clear();
+  if (root) {
+    try {
+      directory = std::make_unique<sph::io::RunDirectory>(sph::io::RunDirectory::create(dir_path));
+    } catch (const std::exception& e) {
+      status = kExitBadInput;
+      message = std::string("sph-mpi: ") + e.what();
+    }
+  }
+  if (agree(group, status, message) != 0) return kExitBadInput;
+  return execute(mpi, group, a, scene, dir_path, directory.get(), nullptr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -237,7 +342,9 @@ int main(int argc, char** argv) {
   run_command->add_option("--threads", a.threads, "OpenMP threads per rank (default: the host's cores / its ranks)")
       ->check(CLI::Range(0, 4096));
   run_command->add_flag("-q,--quiet", a.quiet, "No progress line");
-  run_command->add_option("--restart", a.restart, "Not available for decomposed runs (no checkpoints)");
+  run_command->add_option("--restart", a.restart,
+                          "Continue the unfinished decomposed run in DIR from its last checkpoint, with as many ranks "
+                          "as wrote it; SCENE, if given, must be the run's scene; no -o");
   run_command->add_option("--rebalance-threshold", a.decomposition.rebalance_threshold,
                           "Recut the slabs at a neighbour-list build when max/mean owned particles - 1 exceeds this "
                           "(default 0.05)")
@@ -245,7 +352,9 @@ int main(int argc, char** argv) {
   run_command->add_option("--rebalance-every-builds", a.decomposition.rebalance_every_builds,
                           "Also recut every this many builds (default 0: only by the threshold)")
       ->check(CLI::Range(0, 1000000000));
-  run_command->footer("Exit status (every rank): 0 done; 1 failed; 2 bad input, nothing run; 5 stopped by the watchdog.");
+  run_command->footer("Exit status (every rank): 0 done; 1 failed; 2 bad input or refused restart, nothing run; 4 "
+                      "interrupted by SIGINT/SIGTERM after a checkpoint (resume with --restart DIR); 5 stopped by the "
+                      "watchdog.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

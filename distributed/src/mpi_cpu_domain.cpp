@@ -10,6 +10,7 @@
 
 #include "sph/distributed/mpi_session.hpp"
 #include "sph/reference/cpu_engine.hpp"
+#include "sph/run/engine_state.hpp"
 
 namespace sph::distributed {
 
@@ -115,6 +116,111 @@ std::vector<std::size_t> exchange_counts(MPI_Comm comm, const std::vector<std::v
 }
 
 const std::vector<double>& axis_coordinates(const ParticleSet& p, int axis) { return axis == 0 ? p.x : p.y; }
+
+// ---- StateRecord as bytes (a checkpoint part travelling to rank 0) ----
+
+class Bytes {
+ public:
+  std::vector<unsigned char> data;
+  void put(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    data.insert(data.end(), c, c + n);
+  }
+  void u64(std::uint64_t v) { put(&v, sizeof v); }
+  void text(const std::string& t) {
+    u64(t.size());
+    put(t.data(), t.size());
+  }
+};
+
+class Reader {
+ public:
+  Reader(const unsigned char* p, std::size_t n) : p_(p), end_(p + n) {}
+  void get(void* out, std::size_t n) {
+    if (static_cast<std::size_t>(end_ - p_) < n) throw std::runtime_error("sph-mpi: a checkpoint part is truncated");
+    std::memcpy(out, p_, n);
+    p_ += n;
+  }
+  std::uint64_t u64() {
+    std::uint64_t v;
+    get(&v, sizeof v);
+    return v;
+  }
+  std::string text() {
+    std::string t(u64(), '\0');
+    get(t.data(), t.size());
+    return t;
+  }
+
+ private:
+  const unsigned char* p_;
+  const unsigned char* end_;
+};
+
+std::vector<unsigned char> serialise(const StateRecord& r) {
+  Bytes b;
+  b.u64(r.reals.size());
+  for (const auto& [k, v] : r.reals) {
+    b.text(k);
+    b.put(&v, sizeof v);
+  }
+  b.u64(r.integers.size());
+  for (const auto& [k, v] : r.integers) {
+    b.text(k);
+    b.put(&v, sizeof v);
+  }
+  b.u64(r.texts.size());
+  for (const auto& [k, v] : r.texts) {
+    b.text(k);
+    b.text(v);
+  }
+  b.u64(r.arrays.size());
+  for (const auto& [k, a] : r.arrays) {
+    b.text(k);
+    const auto type = static_cast<std::uint8_t>(a.type);
+    b.put(&type, 1);
+    b.u64(a.rows);
+    b.u64(a.columns);
+    b.u64(a.bytes.size());
+    b.put(a.bytes.data(), a.bytes.size());
+  }
+  return std::move(b.data);
+}
+
+/// Adds the entries of `bytes` to `out`, each name prefixed.
+void deserialise(const unsigned char* p, std::size_t n, const std::string& prefix, StateRecord& out) {
+  Reader r(p, n);
+  for (std::uint64_t i = 0, c = r.u64(); i < c; ++i) {
+    const std::string k = r.text();
+    double v;
+    r.get(&v, sizeof v);
+    out.reals[prefix + k] = v;
+  }
+  for (std::uint64_t i = 0, c = r.u64(); i < c; ++i) {
+    const std::string k = r.text();
+    std::int64_t v;
+    r.get(&v, sizeof v);
+    out.integers[prefix + k] = v;
+  }
+  for (std::uint64_t i = 0, c = r.u64(); i < c; ++i) {
+    const std::string k = r.text();
+    out.texts[prefix + k] = r.text();
+  }
+  for (std::uint64_t i = 0, c = r.u64(); i < c; ++i) {
+    const std::string k = r.text();
+    StateArray a;
+    std::uint8_t type;
+    r.get(&type, 1);
+    a.type = static_cast<StateType>(type);
+    a.rows = r.u64();
+    a.columns = r.u64();
+    a.bytes.resize(r.u64());
+    r.get(a.bytes.data(), a.bytes.size());
+    out.arrays[prefix + k] = std::move(a);
+  }
+}
+
+std::string rank_prefix(int rank) { return "rank" + std::to_string(rank) + "."; }
 
 }  // namespace
 
@@ -264,6 +370,97 @@ void MpiCpuDomain::refresh(CpuEngine& engine, HaloStage stage) {
   x.post(comm_, kTagRefresh, fields, send_lists_, recv_counts_);
   x.finish(fields, recv_first_);
   ++stats_.halo_refreshes;
+}
+
+void MpiCpuDomain::gather_state(const StateRecord& local, StateRecord& gathered) {
+  StateRecord mine = local;
+  mine.set_integer("domain_axis", slabs_.axis);
+  mine.set_array("domain_cuts", slabs_.cuts);
+  std::vector<std::int64_t> send_counts, receive_counts(recv_counts_.begin(), recv_counts_.end());
+  std::vector<std::uint32_t> send_indices;
+  for (const auto& l : send_lists_) {
+    send_counts.push_back(static_cast<std::int64_t>(l.size()));
+    send_indices.insert(send_indices.end(), l.begin(), l.end());
+  }
+  mine.set_array("domain_halo_send_counts", send_counts);
+  mine.set_array("domain_halo_send_indices", send_indices);
+  mine.set_array("domain_halo_receive_counts", receive_counts);
+  mine.set_array("domain_owned_counts", owned_counts_);
+  mine.set_integer("domain_builds", stats_.builds);
+  mine.set_integer("domain_rebalances", stats_.rebalances);
+  mine.set_integer("domain_migrated_out", stats_.migrated_out);
+  mine.set_integer("domain_ghosts", stats_.ghosts);
+  mine.set_integer("domain_max_ghosts", stats_.max_ghosts);
+  mine.set_integer("domain_halo_refreshes", stats_.halo_refreshes);
+  const std::vector<unsigned char> bytes = serialise(mine);
+  // Sizes on every rank, so that every rank refuses alike a part too large for one message.
+  const std::vector<std::int64_t> sizes = all_gather(comm_, static_cast<std::int64_t>(bytes.size()));
+  std::int64_t total = 0;
+  for (std::int64_t n : sizes) total += n;
+  if (total > INT_MAX)
+    throw std::runtime_error("sph-mpi: the checkpoint (" + std::to_string(total) +
+                             " bytes) exceeds what one gather to rank 0 takes (2 GiB)");
+  std::vector<int> counts(sizes.begin(), sizes.end()), offsets(counts.size(), 0);
+  for (std::size_t r = 1; r < counts.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<unsigned char> all(rank_ == 0 ? static_cast<std::size_t>(total) : 0);
+  MPI_Gatherv(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, all.data(), counts.data(), offsets.data(),
+              MPI_BYTE, 0, comm_);
+  if (rank_ != 0) return;
+  for (int r = 0; r < size_; ++r)
+    deserialise(all.data() + offsets[static_cast<std::size_t>(r)], static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]),
+                rank_prefix(r), gathered);
+  gathered.set_integer("ranks", size_);
+}
+
+StateRecord MpiCpuDomain::scatter_state(const StateRecord& gathered) {
+  const std::int64_t ranks = gathered.integer("ranks");
+  if (ranks != size_)
+    throw std::runtime_error("cannot restore the engine state from " + gathered.source + ": it was saved by " +
+                             std::to_string(ranks) + " MPI ranks, this run has " + std::to_string(size_) +
+                             "; continue it with mpirun -np " + std::to_string(ranks));
+  const std::string prefix = rank_prefix(rank_);
+  StateRecord r;
+  r.source = gathered.source + " (rank " + std::to_string(rank_) + ")";
+  auto take = [&prefix](const auto& from, auto& to) {
+    for (auto it = from.lower_bound(prefix); it != from.end() && it->first.compare(0, prefix.size(), prefix) == 0; ++it)
+      to[it->first.substr(prefix.size())] = it->second;
+  };
+  take(gathered.reals, r.reals);
+  take(gathered.integers, r.integers);
+  take(gathered.texts, r.texts);
+  take(gathered.arrays, r.arrays);
+  // The domain's own state; read all of it before changing anything.
+  const std::size_t ranks_u = static_cast<std::size_t>(size_);
+  const int axis = static_cast<int>(r.integer("domain_axis"));
+  const std::vector<double> cuts = r.array<double>("domain_cuts", ranks_u - 1);
+  const std::vector<std::int64_t> send_counts = r.array<std::int64_t>("domain_halo_send_counts", ranks_u);
+  std::size_t sent = 0;
+  for (std::int64_t c : send_counts) sent += static_cast<std::size_t>(c);
+  const std::vector<std::uint32_t> send_indices = r.array<std::uint32_t>("domain_halo_send_indices", sent);
+  const std::vector<std::int64_t> receive = r.array<std::int64_t>("domain_halo_receive_counts", ranks_u);
+  const std::vector<std::int64_t> owned_counts = r.array<std::int64_t>("domain_owned_counts", ranks_u);
+  const auto owned = static_cast<std::size_t>(r.integer("owned_count"));
+  DecompositionStats st;
+  st.builds = r.integer("domain_builds");
+  st.rebalances = r.integer("domain_rebalances");
+  st.migrated_out = r.integer("domain_migrated_out");
+  st.ghosts = r.integer("domain_ghosts");
+  st.max_ghosts = r.integer("domain_max_ghosts");
+  st.halo_refreshes = r.integer("domain_halo_refreshes");
+  slabs_.axis = axis;
+  slabs_.cuts = cuts;
+  std::size_t at = 0, slot = owned;
+  for (std::size_t s = 0; s < ranks_u; ++s) {
+    send_lists_[s].assign(send_indices.begin() + static_cast<std::ptrdiff_t>(at),
+                          send_indices.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(send_counts[s])));
+    at += static_cast<std::size_t>(send_counts[s]);
+    recv_counts_[s] = static_cast<std::size_t>(receive[s]);
+    recv_first_[s] = slot;
+    slot += recv_counts_[s];
+  }
+  owned_counts_ = owned_counts;
+  stats_ = st;
+  return r;
 }
 
 InstabilityReport MpiCpuDomain::agree_on_instability(const InstabilityReport& local) {

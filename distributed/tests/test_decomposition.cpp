@@ -12,7 +12,11 @@
 #include <set>
 #include <vector>
 
+#include <filesystem>
+#include <unistd.h>
+
 #include "sph/distributed/mpi_cpu_domain.hpp"
+#include "sph/io/checkpoint_writer.hpp"
 #include "sph/distributed/mpi_session.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
@@ -296,6 +300,81 @@ TEST(Engine, AgreesWithOneRankAndConservesMomentumOverAllRanks) {
   if (world_rank() == 0) std::printf("[ info ] %d ranks: worst particle position difference %.3g m, body force %.3g N\n",
                                      world_size(), worst, sph::norm(sb.force - sa.force));
   EXPECT_LT(worst, tol * 0.006) << "particle position (m, against dp = 6 mm)";
+}
+
+TEST(Checkpoint, ADecomposedEngineContinuesBitForBitFromItsCheckpointFile) {
+  sph::Scene scene = oblique_impact();
+  scene.numerics.particle_spacing_m = 0.006;
+  const sph::ParticleSet generated = sph::generate_particles(scene);
+  DistributedCpuEngine a = sph::distributed::make_distributed_cpu_engine(scene, generated, MPI_COMM_WORLD);
+  a.engine->release_bodies();
+  for (int s = 0; s < 20; ++s) a.engine->step();
+  // Through a file, as a restart does: rank 0 writes the gathered state, every rank reads it.
+  sph::io::Checkpoint c;
+  c.scene_yaml = "test";
+  a.engine->save_state(c.engine);
+  std::int64_t pid = ::getpid();
+  MPI_Bcast(&pid, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("sph-mpi-checkpoint-" + std::to_string(pid));
+  std::string path;
+  if (world_rank() == 0) {
+    EXPECT_EQ(c.engine.data.integer("ranks"), world_size());
+    EXPECT_EQ(c.engine.particle_count, generated.size());
+    path = sph::io::write_checkpoint(dir.string(), c, 2);
+  }
+  path = sph::distributed::broadcast_text(MPI_COMM_WORLD, path, 0);
+  const sph::io::Checkpoint back = sph::io::read_checkpoint(path);
+  DistributedCpuEngine b = sph::distributed::make_distributed_cpu_engine(scene, generated, MPI_COMM_WORLD);
+  b.engine->restore_state(back.engine);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (world_rank() == 0) std::filesystem::remove_all(dir);
+  EXPECT_EQ(b.engine->owned_count(), a.engine->owned_count());
+  EXPECT_EQ(b.domain->slabs().cuts, a.domain->slabs().cuts);
+  for (int s = 0; s < 25; ++s) {
+    a.engine->step();
+    b.engine->step();
+  }
+  const sph::ParticleSet& p = a.engine->particles();
+  const sph::ParticleSet& q = b.engine->particles();
+  ASSERT_EQ(p.size(), q.size());
+  auto same = [](const std::vector<double>& u, const std::vector<double>& v) {
+    return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(double)) == 0;
+  };
+  EXPECT_TRUE(same(p.x, q.x) && same(p.y, q.y) && same(p.z, q.z) && same(p.vx, q.vx) && same(p.density, q.density) &&
+              same(p.sxx, q.sxx) && same(p.plastic_strain, q.plastic_strain));
+  EXPECT_EQ(p.id, q.id);
+  const sph::BodyState sa = sph::body_state(a.engine->bodies()[0]), sb = sph::body_state(b.engine->bodies()[0]);
+  EXPECT_EQ(std::memcmp(&sa, &sb, sizeof sa), 0);
+  const sph::StepDiagnostics da = a.engine->diagnostics(), db = b.engine->diagnostics();
+  EXPECT_EQ(std::memcmp(&da.energy, &db.energy, sizeof da.energy), 0);
+  EXPECT_EQ(a.domain->stats().builds, b.domain->stats().builds);
+  EXPECT_EQ(a.domain->stats().halo_refreshes, b.domain->stats().halo_refreshes);
+}
+
+TEST(Checkpoint, ACheckpointOfAnotherRankCountIsRefused) {
+  const sph::Scene scene = oblique_impact();
+  const sph::ParticleSet generated = sph::generate_particles(scene);
+  DistributedCpuEngine a = sph::distributed::make_distributed_cpu_engine(scene, generated, MPI_COMM_WORLD);
+  sph::EngineState st;
+  a.engine->save_state(st);
+  // Every rank builds the same record by hand: as if saved by one more rank.
+  sph::EngineState other = st;
+  other.data = sph::StateRecord{};
+  other.data.set_integer("ranks", world_size() + 1);
+  other.particle_count = generated.size();
+  try {
+    a.engine->restore_state(other);
+    ADD_FAILURE() << "restored a state of another rank count";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("continue it with mpirun -np " + std::to_string(world_size() + 1)),
+              std::string::npos)
+        << e.what();
+  }
+  // And the one-process engine refuses a decomposed state, naming sph-mpi.
+  if (world_rank() == 0) {
+    sph::reference::CpuEngine alone(scene, generated);
+    EXPECT_THROW(alone.restore_state(st), std::runtime_error);
+  }
 }
 
 }  // namespace

@@ -6,10 +6,15 @@
   column (momentum and the energy terms included) and every particle of every snapshot, within
   kRankCountRoundOff (verification/support/tolerances.hpp: the same sums in another order);
   each particle is in exactly one rank's piece; the XDMF index names every piece;
+- distributed/tools/merge_snapshots.py turns the pieces into a single-rank run directory that
+  verification/tools/check_snapshot_h5py.py accepts, holding the single-rank run's particles;
 - the full lander (tiny/lander-four-pads.yaml: four pads on one rigid body) on two ranks agrees
   with one rank in the same way;
-- bad input (a broken scene, a missing file, an existing -o, --engine gpu, --restart) ends every
-  rank with status 2 and one message, without hanging.
+- a decomposed run stopped by SIGINT writes a checkpoint and continues with `--restart` (as many
+  ranks as wrote it; others, and `sph`, are refused) to the time series, snapshots and summary
+  of the uninterrupted run, bit for bit;
+- bad input (a broken scene, a missing file, an existing -o, --engine gpu, --restart of a
+  completed run) ends every rank with status 2 and one message, without hanging.
 
 Usage: test_sph_mpi.py MPIEXEC SPH SPH_MPI SOURCE_DIR  (exit 77: skipped, e.g. no h5py)
 """
@@ -18,9 +23,11 @@ import json
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 import xml.etree.ElementTree as ET
 
@@ -196,6 +203,70 @@ class SphMpi(unittest.TestCase):
                     self.assertEqual(h[dataset].shape, (n, 3))
             self.assertEqual(count, total)
 
+    def test_merged_snapshots_are_a_single_rank_run_directory(self):
+        merged = os.path.join(self.tmp, "np2-merged")
+        tool = os.path.join(SOURCE, "distributed", "tools", "merge_snapshots.py")
+        r = subprocess.run([sys.executable, tool, self.np2, merged], capture_output=True, text=True, timeout=TIMEOUT)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        check = os.path.join(SOURCE, "verification", "tools", "check_snapshot_h5py.py")
+        r = subprocess.run([sys.executable, check, merged], capture_output=True, text=True, timeout=TIMEOUT)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        one = snapshot_files(self.one)
+        for index, files in snapshot_files(merged).items():
+            self.assertEqual(len(files), 1)
+            ids, a = read_particles(one[index])
+            ids_m, b = read_particles(files)
+            np.testing.assert_array_equal(ids, ids_m)
+            self.assertLessEqual(np.max(np.abs(a["position"] - b["position"])), RANK_COUNT_ROUND_OFF * 0.16)
+        r = subprocess.run([sys.executable, tool, self.np2, merged], capture_output=True, text=True, timeout=TIMEOUT)
+        self.assertEqual(r.returncode, 2, "an existing, non-empty output is refused")
+
+    def test_an_interrupted_run_continues_bit_for_bit_with_as_many_ranks(self):
+        scene = os.path.join(self.tmp, "checkpointed.yaml")
+        with open(SCENE) as f, open(scene, "w") as g:
+            g.write(f.read().replace("run:\n", "run:\n  checkpoint_every_steps: 20\n"))
+        cut = os.path.join(self.tmp, "np2-cut")
+        p = subprocess.Popen([MPIEXEC, "-np", "2", SPH_MPI, "run", scene, "-o", cut, "-q", "--threads", "1"], env=ENV,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # The first checkpoint (step 0) is written once the run is set up: interrupt it then.
+        first = os.path.join(cut, "checkpoints", "checkpoint_000000000000.h5")
+        for _ in range(600):
+            if os.path.exists(first) or p.poll() is not None:
+                break
+            time.sleep(0.05)
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=TIMEOUT)
+        if os.path.exists(os.path.join(cut, "summary.json")):
+            self.skipTest("the run completed before the signal reached it")
+        self.assertTrue(os.path.exists(os.path.join(cut, "INTERRUPTED")), err)
+        self.assertIn("mpirun -np 2 sph-mpi run --restart", err)
+        # Refused: another rank count, the one-process program; the directory stays resumable.
+        status_dir = tempfile.mkdtemp(dir=self.tmp)
+        r = mpirun(1, "run", "--restart", cut, rank_status_dir=status_dir)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("written by 2 MPI ranks", r.stderr)
+        r = subprocess.run([SPH, "run", "--restart", cut, "-q"], capture_output=True, text=True, timeout=TIMEOUT)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("decomposed over 2 MPI ranks", r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(cut, "INTERRUPTED")))
+        r = mpirun(2, "run", "--restart", cut, "-q", "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(self.np2, "timeseries.csv")) as a, open(os.path.join(cut, "timeseries.csv")) as b:
+            self.assertEqual(a.read(), b.read(), "the continued time series is the uninterrupted one")
+        s, t = self.summary(self.np2), self.summary(cut)
+        for key in ("bodies", "energy", "steps", "particles", "distributed"):
+            self.assertEqual(s[key], t[key], key)
+        self.assertGreaterEqual(t["restarts"]["count"], 1)
+        full, continued = snapshot_files(self.np2), snapshot_files(cut)
+        self.assertEqual(sorted(full), sorted(continued))
+        for index in full:
+            for a, b in zip(full[index], continued[index]):
+                with h5py.File(a, "r") as f, h5py.File(b, "r") as g:
+                    for d in f:
+                        np.testing.assert_array_equal(f[d][()], g[d][()], err_msg=f"{b} {d}")
+        self.assertFalse(os.path.exists(os.path.join(cut, "checkpoints")), "a completed run keeps no checkpoint")
+
     def test_the_lander_on_two_ranks_agrees_with_one(self):
         one, two = os.path.join(self.tmp, "lander-sph"), os.path.join(self.tmp, "lander-np2")
         r = subprocess.run([SPH, "run", LANDER, "-o", one, "--engine", "cpu", "-q", "--threads", "1"],
@@ -223,9 +294,11 @@ class SphMpi(unittest.TestCase):
             "existing -o": ["run", SCENE, "-o", existing],
             "gpu": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--engine", "gpu"],
             "restart": ["run", "--restart", self.np2],
+            "restart -o": ["run", "--restart", self.np2, "-o", os.path.join(self.tmp, "bad4")],
         }
         expected = {"broken scene": "did you mean 'poisson_ratio'", "missing file": "no-such.yaml", "existing -o": "not empty",
-                    "gpu": "GPU ranks are not implemented", "restart": "no checkpoints"}
+                    "gpu": "GPU ranks are not implemented", "restart": "the run has completed",
+                    "restart -o": "-o is not allowed"}
         for what, args in cases.items():
             with self.subTest(what):
                 status_dir = tempfile.mkdtemp(dir=self.tmp)
@@ -237,7 +310,7 @@ class SphMpi(unittest.TestCase):
                     with open(os.path.join(status_dir, name)) as f:
                         self.assertEqual(f.read().strip(), "2", f"{name}: {r.stderr}")
                 self.assertEqual(r.stderr.count(expected[what]), 1, r.stderr)
-                for d in ("bad1", "bad2", "bad3"):
+                for d in ("bad1", "bad2", "bad3", "bad4"):
                     self.assertFalse(os.path.exists(os.path.join(self.tmp, d)), "nothing written")
 
 

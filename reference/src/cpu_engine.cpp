@@ -377,13 +377,10 @@ void CpuEngine::copy_particles(ParticleSet& out) {
 }
 
 void CpuEngine::save_state(EngineState& out) {
-  if (options_.domain)
-    throw std::runtime_error("the CPU engine cannot save the state of one subdomain of a decomposed run "
-                             "(checkpoints of distributed runs are not implemented)");
   out = EngineState{};
   out.engine = name();
   out.precision = precision();
-  out.particle_count = p_.size();
+  out.particle_count = particle_count();
   out.step = step_;
   out.time_s = time_;
   out.dt_s = dt_;
@@ -393,7 +390,19 @@ void CpuEngine::save_state(EngineState& out) {
   out.wall_force = wall_force_;
   out.wall_impulse = wall_impulse_;
   out.gravity_impulse = gravity_impulse_;
-  StateRecord& r = out.data;
+  if (!options_.domain) {
+    save_particle_state(out.data);
+    return;
+  }
+  // A subdomain: its own arrays (owned and ghosts, in its order) and values, which the domain
+  // gathers with every other subdomain's (and its own state) into one record.
+  StateRecord local;
+  save_particle_state(local);
+  local.set_integer("owned_count", static_cast<std::int64_t>(owned_));
+  options_.domain->gather_state(local, out.data);
+}
+
+void CpuEngine::save_particle_state(StateRecord& r) const {
   for_each_set_field(p_, [&r](const char* name, const auto& v) { r.set_array(name, v); });
   r.set_array("ax", ax_);
   r.set_array("ay", ay_);
@@ -411,12 +420,19 @@ void CpuEngine::save_state(EngineState& out) {
 }
 
 void CpuEngine::restore_state(const EngineState& s) {
-  if (options_.domain)
-    throw std::runtime_error("the CPU engine cannot restore one subdomain of a decomposed run "
-                             "(checkpoints of distributed runs are not implemented)");
-  const std::size_t n = p_.size();
-  require_compatible(s, name(), precision(), n, bodies_.size());
-  const StateRecord& r = s.data;
+  require_compatible(s, name(), precision(), particle_count(), bodies_.size());
+  const bool decomposed = s.data.integers.count("ranks") > 0;
+  if (decomposed && !options_.domain)
+    throw std::runtime_error("cannot restore the engine state from " + s.data.source + ": it was saved by a run "
+                             "decomposed over " + std::to_string(s.data.integer("ranks")) +
+                             " MPI ranks; continue it with mpirun -np " + std::to_string(s.data.integer("ranks")) +
+                             " sph-mpi run --restart DIR");
+  if (!decomposed && options_.domain)
+    throw std::runtime_error("cannot restore the engine state from " + s.data.source +
+                             ": it was saved by a run of one process; continue it with sph run --restart DIR");
+  // A subdomain's part of the gathered record (the domain takes its own state from it).
+  const StateRecord local = options_.domain ? options_.domain->scatter_state(s.data) : StateRecord{};
+  const StateRecord& r = options_.domain ? local : s.data;
   // The list's radius and order depend on these: a state saved with others cannot continue exactly.
   if (r.real("option_skin_ratio") != options_.skin_ratio ||
       r.integer("option_sort_particles") != (options_.sort_particles ? 1 : 0) ||
@@ -424,6 +440,9 @@ void CpuEngine::restore_state(const EngineState& s) {
     throw std::runtime_error("cannot restore the engine state from " + r.source +
                              ": it was saved with other CPU engine options (skin ratio, sorting or wall reactions)");
   // Read everything before changing anything: a bad state leaves the engine as it was.
+  const std::size_t n = options_.domain ? r.rows_of("x") : p_.size();
+  const std::size_t owned = options_.domain ? static_cast<std::size_t>(r.integer("owned_count")) : n;
+  if (owned > n) throw std::runtime_error("cannot restore the engine state from " + r.source + ": owned_count > particles");
   ParticleSet p;
   p.resize(n);
   for_each_set_field(p, [&](const char* name, auto& v) { r.get_array(name, v.data(), n); });
@@ -441,6 +460,7 @@ void CpuEngine::restore_state(const EngineState& s) {
   p_ = std::move(p);
   ax_ = std::move(a[0]); ay_ = std::move(a[1]); az_ = std::move(a[2]);
   x_built_ = std::move(built[0]); y_built_ = std::move(built[1]); z_built_ = std::move(built[2]);
+  resize_particles(n, owned);  // R, c and the scratch to the saved size (each step rewrites them first)
   for (std::size_t b = 0; b < bodies_.size(); ++b) restore_body_state(bodies_[b], s.bodies[b]);
   step_ = s.step;
   time_ = s.time_s;

@@ -3,6 +3,7 @@
 #include "sph/io/snapshot_writer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -176,6 +177,61 @@ SnapshotWriter::SnapshotWriter(const std::string& run_dir, int piece, int pieces
     throw std::invalid_argument("SnapshotWriter: piece " + std::to_string(piece) + " of " + std::to_string(pieces));
   piece_ = piece;
   pieces_ = pieces;
+}
+
+SnapshotWriter SnapshotWriter::resume_pieces(const std::string& run_dir, std::size_t kept, int piece, int pieces) {
+  SnapshotWriter w(run_dir, piece, pieces);
+  detail::silence_hdf5_errors();
+  for (std::size_t i = 0; i < kept; ++i) {
+    Entry e{snapshot_name(i), 0, 0, 0, false, false, false, false, false, {}};
+    e.name = e.name.substr(0, e.name.size() - 3);  // the pieces' stem, as index_pieces() names it
+    for (int r = piece == 0 ? 0 : piece; r < (piece == 0 ? pieces : piece + 1); ++r) {
+      const std::string path = (fs::path(run_dir) / piece_name(i, r)).string();
+      detail::H5File file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+      if (!file.valid())
+        throw std::runtime_error("cannot continue the snapshots: '" + path + "', written before the checkpoint, is " +
+                                 "missing or unreadable");
+      const hid_t f = file.get();
+      std::int64_t count = 0;
+      auto read_attribute = [&](const char* attr, hid_t type, void* out) {
+        detail::H5Attribute a(check_id(H5Aopen(f, attr, H5P_DEFAULT), path, std::string("open attribute ") + attr));
+        check(H5Aread(a.get(), type, out), path, std::string("read attribute ") + attr);
+      };
+      read_attribute("time_s", H5T_NATIVE_DOUBLE, &e.time_s);
+      read_attribute("step", H5T_NATIVE_INT64, &e.step);
+      read_attribute("particle_count", H5T_NATIVE_INT64, &count);
+      e.piece_counts.push_back(static_cast<std::size_t>(count));
+      e.count += static_cast<std::size_t>(count);
+      auto has = [&](const char* dataset) { return H5Lexists(f, dataset, H5P_DEFAULT) > 0; };
+      e.velocity = e.velocity || has("velocity");
+      e.density = e.density || has("density");
+      e.stress = e.stress || has("stress");
+      e.plastic_strain = e.plastic_strain || has("plastic_strain");
+      e.body_id = e.body_id || has("body_id");
+    }
+    if (piece == 0) w.entries_.push_back(e);
+  }
+  w.pieces_written_ = kept;
+  // This rank's later pieces (and its temporary files) were written after the checkpoint.
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "_rank%04d.h5", piece);
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(fs::path(run_dir) / "snapshots", ec)) {
+    std::string file = entry.path().filename().string();
+    const bool temporary = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
+    if (temporary) file = file.substr(0, file.size() - 4);
+    const std::size_t at = file.rfind(suffix);
+    if (file.rfind("snapshot_", 0) != 0 || at == std::string::npos || at + std::strlen(suffix) != file.size()) continue;
+    const std::string digits = file.substr(9, at - 9);
+    const bool later = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos &&
+                       std::stoull(digits) >= kept;
+    if (temporary || later) {
+      std::error_code ignored;
+      fs::remove(entry.path(), ignored);
+    }
+  }
+  if (piece == 0) w.write_xdmf();
+  return w;
 }
 
 std::string SnapshotWriter::piece_name(std::size_t index, int piece) {

@@ -195,11 +195,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
   RunGroup* const group = options.group;
   const bool root = group == nullptr || group->rank() == 0;  // writes the directory's files
   if (root && dir == nullptr) throw std::invalid_argument("run_simulation: no run directory");
-  if (group != nullptr && options.resume_from != nullptr)
-    throw std::invalid_argument("run_simulation: a decomposed run cannot be continued from a checkpoint");
   const std::string run_dir = dir != nullptr ? dir->path() : options.output_directory;
-  // Decomposed runs write no checkpoints (the CPU engine saves no subdomain state).
-  const bool checkpoints = group == nullptr;
   // With a group, `f` runs on the ranks where `here` holds, then every rank learns the first
   // error of any of them and throws it (GroupError), so that all take the same branch. Alone,
   // f() runs as it is.
@@ -253,16 +249,19 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       together(root, [&] { snapshots->index_pieces(view, piece_counts); });
     };
     auto write_checkpoint = [&] {
-      series->sync();  // the rows up to this step are durable before the checkpoint that counts them
+      // The rows up to this step are durable before the checkpoint that counts them.
+      together(root, [&] { series->sync(); });
       io::Checkpoint c;
       c.scene_yaml = scene_text;
-      engine.save_state(c.engine);
+      engine.save_state(c.engine);  // decomposed: collective, the whole state on rank 0
       Trackers saved = tr;
       saved.snapshot_count = static_cast<std::int64_t>(snapshots->snapshot_count());
-      saved.timeseries_rows = static_cast<std::int64_t>(series->rows());
+      saved.timeseries_rows = series ? static_cast<std::int64_t>(series->rows()) : 0;
       saved.wall_seconds = tr.wall_seconds + session_seconds();
       c.driver = to_record(saved);
-      last_checkpoint = io::write_checkpoint(dir->path(), c, scene.run.checkpoints_kept);
+      std::string written;
+      together(root, [&] { written = io::write_checkpoint(dir->path(), c, scene.run.checkpoints_kept); });
+      last_checkpoint = root ? written : (std::filesystem::path(run_dir) / io::checkpoint_name(c.engine.step)).string();
       last_checkpoint_step = engine.step_count();
       last_checkpoint_wall = session_seconds();
     };
@@ -301,21 +300,30 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       // Continue: the engine, the trackers, the outputs as they were at the checkpoint.
       const io::Checkpoint& c = *options.resume_from;
       // Temporary files of writes that a kill cut short (checkpoints, markers, the XDMF index).
-      for (const std::string sub : {"", "checkpoints"}) {
-        std::error_code ec;
-        for (const auto& entry : std::filesystem::directory_iterator(dir->path_of(sub), ec)) {
-          const std::string name = entry.path().filename().string();
-          if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) std::filesystem::remove(entry.path(), ec);
+      together(root, [&] {
+        for (const std::string sub : {"", "checkpoints"}) {
+          std::error_code ec;
+          for (const auto& entry : std::filesystem::directory_iterator(dir->path_of(sub), ec)) {
+            const std::string name = entry.path().filename().string();
+            if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0)
+              std::filesystem::remove(entry.path(), ec);
+          }
         }
-      }
-      engine.restore_state(c.engine);
+      });
+      together(true, [&] { engine.restore_state(c.engine); });
       tr = trackers_from(c.driver, scene.bodies.size());
       tr.restarts.push_back(c.engine.step);
-      series = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::resume(
-          dir->path(), timeseries_columns(scene), "step", static_cast<double>(c.engine.step),
-          static_cast<std::size_t>(tr.timeseries_rows)));
-      snapshots = std::make_unique<io::SnapshotWriter>(
-          io::SnapshotWriter::resume(dir->path(), static_cast<std::size_t>(tr.snapshot_count)));
+      together(root, [&] {
+        series = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::resume(
+            dir->path(), timeseries_columns(scene), "step", static_cast<double>(c.engine.step),
+            static_cast<std::size_t>(tr.timeseries_rows)));
+      });
+      together(true, [&] {
+        snapshots = std::make_unique<io::SnapshotWriter>(
+            group == nullptr ? io::SnapshotWriter::resume(run_dir, static_cast<std::size_t>(tr.snapshot_count))
+                             : io::SnapshotWriter::resume_pieces(run_dir, static_cast<std::size_t>(tr.snapshot_count),
+                                                                 group->rank(), group->size()));
+      });
       last_checkpoint = c.path;
       last_checkpoint_step = c.engine.step;
       continuing = true;
@@ -343,7 +351,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       if (tr.released) energy_reference(initial);
       record(initial);
       write_snapshot();
-      if (checkpoints) write_checkpoint();  // from the start there is a last good state to name and to continue from
+      write_checkpoint();  // from the start there is a last good state to name and to continue from
     }
 
     ProgressLine progress(stderr, scene.run.progress_every_seconds, !options.quiet && root);
@@ -355,14 +363,8 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     const std::int64_t session_first_step = engine.step_count();
     while (engine.time() < end_run_time * (1.0 - 1e-12)) {
       if (scene.run.max_steps > 0 && engine.step_count() >= scene.run.max_steps) break;
+      // Decomposed: a request on any rank stops every rank after the same step.
       const bool stop = group == nullptr ? g_stop_requested.load() : group->any(g_stop_requested);
-      if (stop && !checkpoints) {
-        std::ostringstream m;
-        m << "interrupted by " << signal_name(g_stop_signal) << " after step " << engine.step_count()
-          << " (impact time " << engine.time() - settle
-          << " s); a decomposed run writes no checkpoints (not implemented), so it cannot be continued";
-        throw GroupError(m.str());
-      }
       if (stop) {
         std::string note;
         if (last_checkpoint_step != engine.step_count()) {
@@ -374,17 +376,18 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
                    "; the run continues from the earlier one)";
           }
         }
-        series->close();
+        together(root, [&] { series->close(); });
         progress.finish();
         std::ostringstream m;
         m << "interrupted by " << signal_name(g_stop_signal) << " after step " << engine.step_count()
           << " (impact time " << engine.time() - settle << " s); last checkpoint: "
-          << relative_to(last_checkpoint, dir->path()) << " (step " << last_checkpoint_step << ")" << note
-          << "; continue with: sph run --restart " << dir->path();
+          << relative_to(last_checkpoint, run_dir) << " (step " << last_checkpoint_step << ")" << note
+          << "; continue with: " << (group == nullptr ? "sph run --restart " : "mpirun -np " + std::to_string(group->size()) + " sph-mpi run --restart ")
+          << run_dir;
         result.status = RunStatus::interrupted;
         result.message = m.str();
         result.checkpoint = last_checkpoint;
-        dir->finish_interrupted(result.message);
+        together(root, [&] { dir->finish_interrupted(result.message); });
         return result;
       }
       if (!tr.released && engine.time() >= settle) {
@@ -414,9 +417,11 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
         record(d);
       }
       if (snap_every > 0 && s % snap_every == 0) write_snapshot();
-      if (checkpoints && ((checkpoint_every > 0 && s % checkpoint_every == 0) ||
-                          (checkpoint_wall > 0 && session_seconds() - last_checkpoint_wall >= checkpoint_wall)))
-        write_checkpoint();
+      // Decomposed: rank 0's clock decides for all (the wall-time rule must hold on every rank).
+      bool due = (checkpoint_every > 0 && s % checkpoint_every == 0) ||
+                 (checkpoint_wall > 0 && session_seconds() - last_checkpoint_wall >= checkpoint_wall);
+      if (group != nullptr) due = group->gather(due ? 1 : 0)[0] != 0;
+      if (due) write_checkpoint();
       const double elapsed = session_seconds();
       progress.update(t_impact, scene.run.end_time_s, s,
                       static_cast<double>(particles) * static_cast<double>(s - session_first_step) / elapsed, elapsed,
@@ -526,7 +531,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       // stays resumable once the cause is fixed.
       result.message = std::string("cannot continue from ") + options.resume_from->path + ": " + e.what();
       try {
-        dir->finish_interrupted(result.message);
+        if (dir != nullptr) dir->finish_interrupted(result.message);
         return result;
       } catch (const std::exception& marking) {
         result.message += std::string("; ") + marking.what();

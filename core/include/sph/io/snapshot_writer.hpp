@@ -52,6 +52,11 @@ class SnapshotWriter {
   /// files), deletes later ones and temporary files (written after the checkpoint), and rewrites
   /// snapshots.xdmf. Throws std::runtime_error naming a kept snapshot that is missing or unreadable.
   static SnapshotWriter resume(const std::string& run_dir, std::size_t kept);
+  /// The same for rank `piece` of a decomposed run of `pieces` ranks: keeps this rank's pieces
+  /// 0 .. kept-1 (rank 0 reads every rank's to rebuild snapshots.xdmf), deletes this rank's later
+  /// pieces and temporary files. Throws std::runtime_error naming a kept piece that is missing
+  /// or unreadable.
+  static SnapshotWriter resume_pieces(const std::string& run_dir, std::size_t kept, int piece, int pieces);
 
   /// Writes the next snapshot file and rewrites snapshots.xdmf. Returns the snapshot's path.
   /// Throws std::invalid_argument if position, kind or particle_id is null (with count > 0)

@@ -41,9 +41,9 @@ struct RunOptions {
   const io::Checkpoint* resume_from = nullptr;
   /// A decomposed run (distributed/): this process is one rank of `group`, the engine one
   /// subdomain whose diagnostics are global. Rank 0 writes the directory's files (markers, scene,
-  /// time series, summary, snapshot index); every rank writes its snapshot pieces
-  /// (io::SnapshotWriter pieces). No checkpoints are written (not implemented for decomposed runs),
-  /// so a stop request ends the run FAILED, and resume_from must be null. nullptr: one process.
+  /// time series, summary, snapshot index, checkpoints: the engine gathers the whole state to
+  /// it); every rank writes its snapshot pieces (io::SnapshotWriter pieces). To continue, every
+  /// rank passes the same resume_from. nullptr: one process.
   RunGroup* group = nullptr;
   /// Called (on every rank, collectively) just before summary.json is written: its value goes
   /// into the summary as "distributed" (if not null).

@@ -50,6 +50,10 @@ class MpiCpuDomain final : public reference::CpuDomain {
   void refresh(reference::CpuEngine& engine, reference::HaloStage stage) override;
   InstabilityReport agree_on_instability(const InstabilityReport& local) override;
   std::size_t global_particle_count(std::size_t owned) override;
+  /// Entries "rankR.<name>" for every rank R on rank 0 (the engine's and the domain's: axis,
+  /// cuts, halo lists, statistics), and "ranks".
+  void gather_state(const StateRecord& local, StateRecord& gathered) override;
+  StateRecord scatter_state(const StateRecord& gathered) override;
 
   const SlabDecomposition& slabs() const { return slabs_; }
   const DecompositionStats& stats() const { return stats_; }

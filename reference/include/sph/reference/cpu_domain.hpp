@@ -11,6 +11,7 @@
 // subdomain makes it at the same point of the same step.
 #include <cstddef>
 
+#include "sph/run/engine_state.hpp"
 #include "sph/run/watchdog.hpp"
 
 namespace sph::reference {
@@ -48,6 +49,14 @@ class CpuDomain {
   virtual InstabilityReport agree_on_instability(const InstabilityReport& local) = 0;
   /// Particles owned by all subdomains together.
   virtual std::size_t global_particle_count(std::size_t owned) = 0;
+  /// Checkpoints (CpuEngine::save_state): `local` is this subdomain's engine state; the domain
+  /// adds its own and assembles every subdomain's into `gathered` on the subdomain that writes
+  /// the checkpoint (the others' `gathered` may stay empty), with an integer "ranks".
+  virtual void gather_state(const StateRecord& local, StateRecord& gathered) = 0;
+  /// The reverse (CpuEngine::restore_state): this subdomain's engine state from a gathered
+  /// record (which every subdomain has), the domain's own state restored from it. Throws
+  /// std::runtime_error if the record is of another number of subdomains.
+  virtual StateRecord scatter_state(const StateRecord& gathered) = 0;
 };
 
 }  // namespace sph::reference

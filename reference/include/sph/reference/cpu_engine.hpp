@@ -87,6 +87,11 @@ class CpuEngine final : public Engine {
   /// Not saved, because every step recomputes them before reading them: the artificial stress R,
   /// the sound speeds and the new densities (pass A writes them for every particle before pass B
   /// reads them) and the pass scratch records.
+  ///
+  /// With a domain (a decomposed run) each subdomain's part (its arrays, owned and ghosts, and
+  /// owned_count) goes to CpuDomain::gather_state, which assembles one record for all of them;
+  /// restore_state takes this subdomain's part back (CpuDomain::scatter_state) and continues
+  /// exactly, with the same number of subdomains.
   void save_state(EngineState& out) override;
   void restore_state(const EngineState& state) override;
 
@@ -156,6 +161,7 @@ class CpuEngine final : public Engine {
   void pass_momentum();
   void reduce_body_forces();
   void kick(double half_dt, bool closing);
+  void save_particle_state(StateRecord& r) const;
   void global_sum(double* values, std::size_t k) {
     if (options_.domain) options_.domain->sum(values, k);
   }
