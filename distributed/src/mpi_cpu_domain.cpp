@@ -300,13 +300,14 @@ void MpiCpuDomain::migrate(CpuEngine& engine) {
   assign();
   ++stats_.builds;
   const bool periodic = options_.rebalance_every_builds > 0 && stats_.builds % options_.rebalance_every_builds == 0;
-  if (size_ > 1 && (imbalance() > options_.rebalance_threshold || periodic)) {
+  if (size_ > 1 && (imbalance() > balanced_imbalance_ + options_.rebalance_threshold || periodic)) {
     slabs_.cuts = cuts_by_count(comm_, std::vector<double>(axis_coordinates(engine.particles(), slabs_.axis).begin(),
                                                            axis_coordinates(engine.particles(), slabs_.axis).begin() +
                                                                static_cast<std::ptrdiff_t>(n)),
                                 size_);
     ++stats_.rebalances;
     assign();
+    balanced_imbalance_ = imbalance();
   }
   std::vector<std::vector<std::uint32_t>> send(ranks);
   std::vector<std::uint32_t> keep;
@@ -392,6 +393,7 @@ void MpiCpuDomain::gather_state(const StateRecord& local, StateRecord& gathered)
   mine.set_integer("domain_ghosts", stats_.ghosts);
   mine.set_integer("domain_max_ghosts", stats_.max_ghosts);
   mine.set_integer("domain_halo_refreshes", stats_.halo_refreshes);
+  mine.set_real("domain_balanced_imbalance", balanced_imbalance_);
   const std::vector<unsigned char> bytes = serialise(mine);
   // Sizes on every rank, so that every rank refuses alike a part too large for one message.
   const std::vector<std::int64_t> sizes = all_gather(comm_, static_cast<std::int64_t>(bytes.size()));
@@ -447,6 +449,7 @@ StateRecord MpiCpuDomain::scatter_state(const StateRecord& gathered) {
   st.ghosts = r.integer("domain_ghosts");
   st.max_ghosts = r.integer("domain_max_ghosts");
   st.halo_refreshes = r.integer("domain_halo_refreshes");
+  const double balanced = r.real("domain_balanced_imbalance");
   slabs_.axis = axis;
   slabs_.cuts = cuts;
   std::size_t at = 0, slot = owned;
@@ -460,6 +463,7 @@ StateRecord MpiCpuDomain::scatter_state(const StateRecord& gathered) {
   }
   owned_counts_ = owned_counts;
   stats_ = st;
+  balanced_imbalance_ = balanced;
   return r;
 }
 

@@ -16,7 +16,10 @@
 namespace sph::distributed {
 
 struct DecompositionOptions {
-  /// Recut the slabs at a neighbour-list build when max/mean of the owned counts - 1 exceeds this.
+  /// Recut the slabs at a neighbour-list build when the imbalance (max/mean of the owned counts
+  /// - 1) exceeds the one the last recut achieved by more than this. (Whole lattice planes go
+  /// to one side of a cut, so a cut by count is not perfectly even: the tiny bed on 8 ranks
+  /// starts 15 % out of balance, cut by count.)
   double rebalance_threshold = 0.05;
   /// Also recut every this many builds (0: only by the threshold).
   int rebalance_every_builds = 0;
@@ -74,6 +77,7 @@ class MpiCpuDomain final : public reference::CpuDomain {
   std::vector<std::vector<std::uint32_t>> send_lists_;  ///< per rank: owned indices it gets as ghosts
   std::vector<std::size_t> recv_counts_, recv_first_;   ///< per rank: ghosts from it, first slot
   std::vector<std::int64_t> owned_counts_;
+  double balanced_imbalance_ = 0;  ///< the imbalance just after the last recut
 };
 
 /// One rank's part of a decomposed CPU run: its domain and its engine (which uses the domain).
