@@ -4,9 +4,12 @@
 #         sums against SPEC.md's lattice values, the disorder bound's justification), the
 #         ladder + bisection, derived scenes and the loader probes (with the real `sph
 #         validate` on every shipped and derived scene), the pipeline with a stand-in sph;
-#   slow: the four studies on the real CPU engine, from scratch, with their bounds: the CFL
-#         sweep, the settled bed (1 s), the impacts (16 m/s, 10 kg), the tension pair
-#         (measured times in README.md).
+#   stability: the four studies on the real CPU engine, from scratch, with their bounds: the
+#         CFL sweep, the settled bed (1 s), the impacts (16 m/s, 10 kg), the tension pair
+#         (measured times in README.md). Their own label, not in scripts/test.sh's default list
+#         (CI): together they take longer than CI's budget allows on 2 cores (the settled bed
+#         ran past its 1800 s timeout in a fresh-clone run of .ci/run sharing the cores);
+#         `ctest --preset default -L stability` or SPH_TEST_LABELS="... stability" runs them.
 if(NOT SPH_BUILD_TESTS)
   return()
 endif()
@@ -50,7 +53,7 @@ if(TARGET sph)
                      --skip-if-no-sph --fresh
                      --root ${CMAKE_SOURCE_DIR} --output-root ${_sph_stability_ci}
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-    set_tests_properties(stability_study_${study} PROPERTIES LABELS slow TIMEOUT 1800
+    set_tests_properties(stability_study_${study} PROPERTIES LABELS stability TIMEOUT 3600
                          SKIP_RETURN_CODE 77
                          ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
