@@ -112,6 +112,11 @@ def run_record(run, scene_doc, state, reason, wall):
         rec["clumped_count"] = cl["clumped_count"]
         rec["min_pair_distance_dp"] = _finite_or_none(cl["min_distance_dp"])
         rec["final_snapshot_time_s"] = last.time_s
+        if last.plastic_strain is not None and len(far):
+            ep = last.plastic_strain[far]
+            rec["plastic_strain_far_mean"] = float(ep.mean())
+            rec["plastic_strain_far_p10"] = float(np.percentile(ep, 10))
+            rec["yielded_fraction_far"] = float(np.mean(ep > 1e-3))
     return rec
 
 

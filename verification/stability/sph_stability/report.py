@@ -87,7 +87,8 @@ CSV_COLUMNS = ("study", "label", "integrator", "cfl_number", "outcome", "stable"
                "energy_balance_error", "step_disorder_far_rms", "step_disorder_far_p99",
                "disorder_far_rms", "disorder_far_p99",
                "disorder_all_rms", "nn_deviation_far", "clumped_fraction", "clumped_count",
-               "min_pair_distance_dp", "max_speed_m_s", "dt_over_cfl_limit_median",
+               "min_pair_distance_dp", "plastic_strain_far_mean", "plastic_strain_far_p10",
+               "yielded_fraction_far", "max_speed_m_s", "dt_over_cfl_limit_median",
                "dt_over_cfl_limit_min", "steps", "min_dt_s", "max_dt_s", "peak_axial_force_n",
                "max_penetration_depth_m", "particles", "wall_seconds",
                "particle_steps_per_second", "engine", "precision", "device", "commit", "host",
@@ -165,8 +166,9 @@ def markdown(result):
                    "disorder (against the initial lattice) is reported, not asserted.\n")
         out.append("\n## Runs\n\n| scene | integrator | C | outcome | stable | energy error | "
                    "time-step disorder (far, RMS) | (far, p99) | disorder vs lattice (far, RMS) | "
-                   "vs lattice (all soil) | clumped | min pair / dp | dt / CFL limit (median) | "
-                   "steps | peak force (N) | max depth (mm) | wall (s) |\n|" + "---|" * 17 + "\n")
+                   "vs lattice (all soil) | far: mean plastic strain | far: yielded (> 0.1 %) | "
+                   "clumped | min pair / dp | dt / CFL limit (median) | "
+                   "steps | peak force (N) | max depth (mm) | wall (s) |\n|" + "---|" * 19 + "\n")
         for c in result["cases"]:
             rows = [c["reference"]] + sorted(c["runs"], key=lambda r: r["cfl_number"])
             for r in rows:
@@ -177,7 +179,8 @@ def markdown(result):
                     f"{r['outcome']} | {fmt(r.get('stable'))} | {fmt(r.get('energy_balance_error'))} | "
                     f"{fmt(r.get('step_disorder_far_rms'))} | {fmt(r.get('step_disorder_far_p99'))} | "
                     f"{fmt(r.get('disorder_far_rms'))} | "
-                    f"{fmt(r.get('disorder_all_rms'))} | {fmt(r.get('clumped_count'))} | "
+                    f"{fmt(r.get('disorder_all_rms'))} | {fmt(r.get('plastic_strain_far_mean'))} | "
+                    f"{fmt(r.get('yielded_fraction_far'))} | {fmt(r.get('clumped_count'))} | "
                     f"{fmt(r.get('min_pair_distance_dp'))} | "
                     f"{fmt(r.get('dt_over_cfl_limit_median'))} | {fmt(r.get('steps'))} | "
                     f"{fmt(b.get('peak_axial_force_n'))} | "
@@ -239,6 +242,13 @@ def markdown(result):
                        f"{fmt(r.get('max_clumped_fraction'))} | {fmt(r.get('min_min_pair_distance_dp'))} | "
                        f"{fmt(r.get('max_tensile_principal_fraction'))} | "
                        f"{fmt(kpa / 1e3 if kpa is not None else None)} | {fmt(r.get('wall_seconds'))} |\n")
+        for r in result["cases"]:
+            w = r.get("final_clumped_where")
+            if w and w["count"]:
+                out.append(f"\nepsilon {fmt(r['epsilon'])}: the {w['count']} clumped particles of "
+                           f"the final snapshot started in soil layers (1 = top) "
+                           + ", ".join(f"{k}: {v}" for k, v in sorted(w["layers"].items()))
+                           + f"; {w['under_a_body']} of them under the pad.\n")
         for r in result["cases"]:
             out.append(f"\n### epsilon = {fmt(r['epsilon'])}: over time\n\n| t (ms) | clumped | "
                        "fraction | min pair / dp | tensile principal | tensile mean | max mean "

@@ -28,6 +28,8 @@ class Snapshot:
             self.density = f["density"][:][order] if "density" in f else None
             self.stress = f["stress"][:][order].reshape(-1, 3, 3) if "stress" in f else None
             self.body_id = f["body_id"][:][order] if "body_id" in f else None
+            self.plastic_strain = (f["plastic_strain"][:][order] if "plastic_strain" in f
+                                   else None)
             self.time_s = float(f.attrs["time_s"])
             self.step = int(f.attrs["step"])
         self.path = path

@@ -325,6 +325,7 @@ def tension(ctx, scene_path=None, epsilons=(0.3, 0.0)):
                 history.append(row)
         rec["snapshots"] = history
         if history:
+            rec["final_clumped_where"] = _clumped_where(rec, base)
             rec["max_tensile_principal_fraction"] = max(r["tensile_principal_fraction"]
                                                         for r in history)
             rec["max_mean_stress_pa"] = max(r["max_mean_stress_pa"] for r in history)
@@ -368,6 +369,31 @@ def tension(ctx, scene_path=None, epsilons=(0.3, 0.0)):
             [on["final_min_pair_distance_dp"], off["final_min_pair_distance_dp"]],
             "first >= second", "as above"))
     return out
+
+
+def _clumped_where(rec, scene_doc):
+    """Where the clumped particles of the final snapshot came from: counts per initial soil
+    layer (1 = the top layer) and how many started under a body's footprint."""
+    files = snapshots.snapshot_files(rec["run_dir"])
+    first, last = snapshots.Snapshot(files[0]), snapshots.Snapshot(files[-1])
+    dp = rec["dp_m"]
+    soil = last.soil
+    nn = metrics.nearest_neighbour_distance(last.position, dp, soil)
+    clumped = soil[nn < metrics.CLUMP_FRACTION_DP * dp]
+    if len(clumped) == 0:
+        return {"layers": {}, "under_a_body": 0, "count": 0}
+    ztop = first.position[first.soil, 2].max()
+    layer = np.rint((ztop - first.position[clumped, 2]) / dp).astype(int) + 1
+    under = np.zeros(len(clumped), dtype=bool)
+    for b, body in enumerate(scene_doc.get("bodies") or []):
+        sel = (first.kind == snapshots.BODY) & (first.body_id == b)
+        if sel.any():
+            cx, cy = first.position[sel, 0].mean(), first.position[sel, 1].mean()
+            r = np.hypot(first.position[clumped, 0] - cx, first.position[clumped, 1] - cy)
+            under |= r < 0.5 * float(body.get("diameter_m", 0.083))
+    values, counts = np.unique(layer, return_counts=True)
+    return {"layers": {int(v): int(c) for v, c in zip(values, counts)},
+            "under_a_body": int(under.sum()), "count": int(len(clumped))}
 
 
 def all_pass(result):

@@ -245,6 +245,9 @@ class Pipeline(unittest.TestCase):
         self.assertEqual((on["epsilon"], off["epsilon"]), (0.3, 0.0))
         self.assertEqual((on["final_clumped_count"], off["final_clumped_count"]), (8, 20))
         self.assertAlmostEqual(on["final_min_pair_distance_dp"], 0.3)
+        # the fake clumps a bottom-layer particle (layer 5 of 5) onto the one above it
+        self.assertEqual(on["final_clumped_where"], {"layers": {"4": 4, "5": 4},
+                                                     "under_a_body": 0, "count": 8})
         self.assertEqual(on["max_tensile_principal_fraction"], 1.0)
         self.assertTrue(os.path.isfile(os.path.join(self.out, "tension", "tension.png")))
         with open(os.path.join(self.out, "tension", "runs", "fake-tension_as-0.yaml")) as f:
