@@ -151,7 +151,7 @@ class Pipeline(unittest.TestCase):
         self.assertEqual(self.runs_started(), 2 * n)
 
     def test_cfl_every_allowed_integrator(self):
-        p = self.tool("cfl", "--scene", self.scenes["impact"], "--no-plots",
+        p = self.tool("cfl", "--scene", self.scenes["impact"], "--no-plots", "--ladder", "0.4,1",
                       env={"FAKE_SPH_INTEGRATORS": "kick_drift_kick,predictor_corrector"})
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         r = self.results("cfl")
@@ -178,15 +178,15 @@ class Pipeline(unittest.TestCase):
         self.assertTrue(all("step_disorder_far_rms" in run["unstable_because"][0] for run in bad))
 
     def test_cfl_check_fails_below_the_default(self):
-        p = self.tool("cfl", "--scene", self.scenes["impact"], "--no-plots",
-                      env={"FAKE_SPH_CFL_LIMIT": "0.15"})
+        p = self.tool("cfl", "--scene", self.scenes["impact"], "--no-plots", "--ladder", "0.2,1",
+                      "--tolerance", "0.1", env={"FAKE_SPH_CFL_LIMIT": "0.15"})
         self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
         self.assertIn("[FAIL] largest stable CFL", p.stdout)
         (case,) = self.results("cfl")["cases"]
         self.assertLess(case["largest_stable"], 0.15 + 1e-9)
 
     def test_cfl_energy_criterion(self):
-        p = self.tool("cfl", "--scene", self.scenes["impact"], "--no-plots",
+        p = self.tool("cfl", "--scene", self.scenes["impact"], "--no-plots", "--ladder", "0.2,1",
                       env={"FAKE_SPH_ENERGY": "0.2"})
         self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
         (case,) = self.results("cfl")["cases"]
