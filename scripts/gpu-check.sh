@@ -30,6 +30,16 @@ if [[ "$mode" == full ]]; then
 fi
 rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny --engine gpu -q > "$OUT/run-tiny-gpu.log" 2>&1; log "tiny run (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-tiny-gpu.log")"
 rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"
+# GPU ranks (issue 6): sph-mpi --engine gpu, 2 and 3 MPI ranks sharing this GPU, on the tiny
+# footpad (compare the peak axial force and maximum penetration with the one-GPU run above).
+if [[ -x build-gpu/app/sph-mpi ]] && command -v mpirun > /dev/null; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  for np in 2 3; do
+    rm -rf /tmp/sph-tiny-np$np && mpirun -np $np ./build-gpu/app/sph-mpi run data/scenes/tiny/footpad-impact.yaml \
+      -o /tmp/sph-tiny-np$np --engine gpu -q > "$OUT/run-tiny-gpu-np$np.log" 2>&1
+    log "tiny run (gpu, $np MPI ranks sharing the GPU): rc=$? $(grep -E 'peak axial|finished' "$OUT/run-tiny-gpu-np$np.log" | tr '\n' ' ')"
+  done
+fi
 if [[ "${SANITIZERS:-1}" == 1 ]] && command -v compute-sanitizer > /dev/null; then
   for tool in ${SANITIZER_TOOLS:-memcheck racecheck}; do
     rm -rf /tmp/sph-san && compute-sanitizer --tool $tool --error-exitcode 9 ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml \

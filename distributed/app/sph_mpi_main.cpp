@@ -1,10 +1,11 @@
 // sph-mpi: `sph run` on several MPI ranks (distributed/README.md).
-//   mpirun -np N sph-mpi run SCENE [-o DIR] [--engine cpu] [--threads T] [-q]
+//   mpirun -np N sph-mpi run SCENE [-o DIR] [--engine cpu|gpu] [--threads T] [-q]
 //                        [--rebalance-threshold X] [--rebalance-every-builds K]
 //   mpirun -np N sph-mpi run --restart DIR [SCENE] [--threads T] [-q]   (N: the ranks that wrote it)
 //
 // Every rank reads the scene and generates the particles, keeps its slab and runs the CPU
-// engine on it; rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
+// engine on it, or the GPU engine on one of the host's GPUs (local rank mod GPUs: ranks may
+// share one); rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
 // summary.json, the snapshot index), every rank its snapshot pieces. Exit status as `sph run`
 // (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input or a refused restart
 // (nothing run); 4 interrupted after a checkpoint (resumable); 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
@@ -22,7 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "sph/distributed/mpi_cpu_domain.hpp"
+#include "sph/distributed/mpi_domain.hpp"
 #include "sph/distributed/mpi_run_group.hpp"
 #include "sph/distributed/mpi_session.hpp"
 #include "sph/io/checkpoint_writer.hpp"
@@ -32,6 +33,7 @@
 #include "sph/run/run_driver.hpp"
 #include "sph/run/watchdog.hpp"
 #include "sph/scene/scene_loader.hpp"
+#include "sph/solver/gpu_engine.hpp"
 
 namespace {
 
@@ -72,7 +74,8 @@ int agree(sph::distributed::MpiRunGroup& group, int status, const std::string& m
 }
 
 struct Arguments {
-  std::string scene_path, output, engine = "cpu", restart;
+  std::string scene_path, output, restart;
+  std::string engine;  ///< cpu or gpu; empty: cpu for a new run, the checkpoint's for --restart
   int threads = 0;
   bool quiet = false;
   sph::distributed::DecompositionOptions decomposition;
@@ -81,12 +84,31 @@ struct Arguments {
 /// Memory of this host for the run: every rank generates the whole bed once (about 2
 /// ParticleSets of 170 bytes a particle while it takes its slab), then holds its slab and halo
 /// in the engine. Throws SceneError over budget.
-void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi) {
+void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi, bool gpu) {
+  // A GPU rank holds its slab on the device, and a host copy of it at each sort.
   const double engine_share =
-      sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio) / mpi.size() * 1.5;
+      (gpu ? sph::solver::gpu_bytes_per_particle(sph::solver::GpuPrecision::float32)
+           : sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio)) /
+      mpi.size() * 1.5;
   const double per_particle = (2 * 170.0 + engine_share) * mpi.local_size();
   const double memory = available_memory_bytes();
-  sph::check_memory(scene, per_particle, memory > 0 ? 0.9 * memory : 1e18, "cpu-reference (per host, all its ranks)");
+  sph::check_memory(scene, per_particle, memory > 0 ? 0.9 * memory : 1e18,
+                    gpu ? "gpu ranks (host memory, per host, all its ranks)" : "cpu-reference (per host, all its ranks)");
+}
+
+/// CUDA devices this process can use (0 without a GPU or a GPU build).
+int usable_gpus() {
+  int count = 0;
+  while (count < 64 && sph::solver::gpu_usable(nullptr, count)) ++count;
+  return count;
+}
+
+/// Every rank needs a GPU for --engine gpu: a rank without one is named (collective).
+bool every_rank_has_a_gpu(const sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& group) {
+  std::string why;
+  const bool usable = sph::solver::gpu_usable(&why, mpi.local_rank() % std::max(usable_gpus(), 1));
+  return agree(group, usable ? 0 : kExitBadInput,
+               "sph-mpi: --engine gpu: rank " + std::to_string(mpi.rank()) + " has no usable GPU: " + why) == 0;
 }
 
 /// Builds the engine, runs (or continues) the simulation, reports; the exit status (every rank).
@@ -97,9 +119,15 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   const int threads = a.threads > 0 ? a.threads
                                     : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / mpi.local_size());
   const int axis = sph::distributed::longest_horizontal_axis(scene);
-  const std::string note = "the CPU engine on " + std::to_string(mpi.size()) + " MPI ranks x " +
-                           std::to_string(threads) + " OpenMP threads, slabs along " + (axis == 0 ? "x" : "y") +
-                           " by particle count (sph-mpi)";
+  const bool gpu = a.engine == "gpu";
+  const int gpus = gpu ? usable_gpus() : 0;
+  const std::string slabs = std::string(", slabs along ") + (axis == 0 ? "x" : "y") + " by particle count (sph-mpi)";
+  const std::string note =
+      gpu ? "the GPU engine (float32) on " + std::to_string(mpi.size()) + " MPI ranks over " + std::to_string(gpus) +
+                " GPU(s) per host (" + sph::solver::gpu_description(mpi.local_rank() % std::max(gpus, 1)) +
+                "; rank r takes GPU local_rank mod GPUs)" + slabs
+          : "the CPU engine on " + std::to_string(mpi.size()) + " MPI ranks x " + std::to_string(threads) +
+                " OpenMP threads" + slabs;
   const sph::ParticleCounts counts = sph::count_particles(scene);
   if (root)
     std::fprintf(stderr, "sph-mpi: scene '%s' (%s), %zu particles (%zu soil, %zu wall, %zu body)\nsph-mpi: %s\n"
@@ -113,12 +141,25 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 
-  sph::distributed::DistributedCpuEngine d;
+  std::unique_ptr<sph::distributed::MpiDomain> domain;
+  std::unique_ptr<sph::Engine> engine;
   try {
-    sph::reference::CpuEngineOptions options;
-    options.threads = threads;
-    d = sph::distributed::make_distributed_cpu_engine(scene, sph::generate_particles(scene), MPI_COMM_WORLD, options,
-                                                      a.decomposition);
+    const sph::ParticleSet all = sph::generate_particles(scene);
+    if (gpu) {
+      sph::solver::GpuEngineOptions options;
+      options.device = mpi.local_rank() % std::max(gpus, 1);
+      sph::distributed::DistributedGpuEngine d =
+          sph::distributed::make_distributed_gpu_engine(scene, all, MPI_COMM_WORLD, options, a.decomposition);
+      domain = std::move(d.domain);
+      engine = std::move(d.engine);
+    } else {
+      sph::reference::CpuEngineOptions options;
+      options.threads = threads;
+      sph::distributed::DistributedCpuEngine d =
+          sph::distributed::make_distributed_cpu_engine(scene, all, MPI_COMM_WORLD, options, a.decomposition);
+      domain = std::move(d.domain);
+      engine = std::move(d.engine);
+    }
   } catch (const sph::SimulationUnstable& e) {  // the initial state: every rank throws it
     if (root) {
       directory->finish_failure(e.what());
@@ -137,7 +178,7 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   run_options.group = &group;
   run_options.resume_from = resume;
   run_options.summary_extras = [&]() -> nlohmann::json {
-    const sph::distributed::MpiCpuDomain& dom = *d.domain;
+    const sph::distributed::MpiDomain& dom = *domain;
     const sph::distributed::DecompositionStats& st = dom.stats();
     const std::vector<std::int64_t> ghosts = group.gather(st.ghosts);
     const std::vector<std::int64_t> max_ghosts = group.gather(st.max_ghosts);
@@ -145,7 +186,9 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
     std::int64_t migrated_total = 0;
     for (std::int64_t m : migrated) migrated_total += m;
     return {{"ranks", mpi.size()},
-            {"threads_per_rank", threads},
+            {"engine_per_rank", gpu ? "gpu" : "cpu-reference"},
+            {"gpus_per_host", gpus},
+            {"threads_per_rank", gpu ? 1 : threads},
             {"decomposition", "slabs by particle count"},
             {"axis", dom.slabs().axis == 0 ? "x" : "y"},
             {"cuts_m", dom.slabs().cuts},
@@ -161,7 +204,7 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
             {"migrated_particles", migrated_total},
             {"halo_refreshes", st.halo_refreshes}};
   };
-  const sph::RunResult r = sph::run_simulation(scene, counts, *d.engine, directory, run_options);
+  const sph::RunResult r = sph::run_simulation(scene, counts, *engine, directory, run_options);
   if (r.status == sph::RunStatus::interrupted) {
     if (root) std::fprintf(stderr, "sph-mpi: %s\nsph-mpi: the run in %s is INTERRUPTED and resumable\n",
                            r.message.c_str(), dir_path.c_str());
@@ -200,7 +243,7 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
 
 /// sph-mpi run --restart DIR [SCENE]: the unfinished decomposed run in DIR continues from its
 /// newest readable checkpoint, with as many ranks as wrote it.
-int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& group, const Arguments& a) {
+int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& group, Arguments a) {
   const bool root = mpi.rank() == 0;
   const std::string dir = a.restart;
   if (!a.output.empty()) {
@@ -251,20 +294,27 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
                                "' is not the one checkpoint '" + chosen + "' was written with; a run continues only "
                                "with its own scene");
     const auto& ints = checkpoint.engine.data.integers;
-    if (checkpoint.engine.engine != "cpu-reference" || ints.count("ranks") == 0)
+    if (ints.count("ranks") == 0)
       throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by one process (" +
                                checkpoint.engine.engine + " engine); continue it with sph run --restart " + dir);
+    const std::string saved = checkpoint.engine.engine == "gpu" ? "gpu" : "cpu";
+    if (a.engine.empty()) a.engine = saved;
+    if (saved != a.engine)
+      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by the " +
+                               checkpoint.engine.engine + " engine; continue it with --engine " +
+                               (checkpoint.engine.engine == "gpu" ? "gpu" : "cpu"));
     if (ints.at("ranks") != mpi.size())
       throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by " +
                                std::to_string(ints.at("ranks")) + " MPI ranks, this is " + std::to_string(mpi.size()) +
                                "; continue it with mpirun -np " + std::to_string(ints.at("ranks")) +
                                " sph-mpi run --restart " + dir);
-    check_host_memory(scene, mpi);
+    check_host_memory(scene, mpi, a.engine == "gpu");
   } catch (const std::exception& e) {
     status = kExitBadInput;
     message = e.what();
   }
   if (agree(group, status, message) != 0) return kExitBadInput;
+  if (a.engine == "gpu" && !every_rank_has_a_gpu(mpi, group)) return kExitBadInput;
   if (root) {
     try {
       directory->resume();
@@ -283,13 +333,12 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
 int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   sph::distributed::MpiRunGroup group(MPI_COMM_WORLD);
   const bool root = mpi.rank() == 0;
-  // Requests the engine cannot honour: the same answer on every rank, no collective needed.
-  if (a.engine != "cpu") {
-    if (root)
-      std::fprintf(stderr, "sph-mpi: --engine %s: only the CPU engine runs decomposed (GPU ranks are not "
-                   "implemented); use --engine cpu, or sph run for one GPU\n", a.engine.c_str());
+  // Requests the engine cannot honour: the same answer on every rank.
+  if (!a.engine.empty() && a.engine != "cpu" && a.engine != "gpu") {
+    if (root) std::fprintf(stderr, "sph-mpi: --engine %s: allowed: cpu, gpu\n", a.engine.c_str());
     return kExitBadInput;
   }
+  if (a.engine == "gpu" && !every_rank_has_a_gpu(mpi, group)) return kExitBadInput;
   if (!a.restart.empty()) return restart(mpi, group, a);
   if (a.scene_path.empty()) {
     if (root) std::fprintf(stderr, "sph-mpi: a scene file is required (sph run has the built-in default)\n");
@@ -301,7 +350,7 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   std::string message;
   try {
     scene = sph::load_scene(a.scene_path);
-    check_host_memory(scene, mpi);
+    check_host_memory(scene, mpi, a.engine == "gpu");
   } catch (const sph::SceneError& e) {
     status = kExitBadInput;
     message = e.what();
@@ -332,13 +381,15 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
 
 int main(int argc, char** argv) {
   sph::distributed::MpiSession mpi(&argc, &argv);
-  CLI::App app{"Footpad-on-regolith SPH on several MPI ranks (the CPU engine, slab decomposition)"};
+  CLI::App app{"Footpad-on-regolith SPH on several MPI ranks (the CPU or GPU engine, slab decomposition)"};
   app.require_subcommand(1);
   Arguments a;
   CLI::App* run_command = app.add_subcommand("run", "Run a scene decomposed over the MPI ranks (mpirun -np N sph-mpi run ...)");
   run_command->add_option("scene", a.scene_path, "Scene file (YAML); see data/scenes/README.md");
   run_command->add_option("-o,--output", a.output, "New output directory (default: runs/<scene>-<time>)");
-  run_command->add_option("--engine", a.engine, "Engine: cpu (the only one that runs decomposed)");
+  run_command->add_option("--engine", a.engine,
+                          "Engine of every rank: cpu (default) or gpu (float32; rank r takes the host's GPU local_rank "
+                          "mod GPUs, so ranks may share one)");
   run_command->add_option("--threads", a.threads, "OpenMP threads per rank (default: the host's cores / its ranks)")
       ->check(CLI::Range(0, 4096));
   run_command->add_flag("-q,--quiet", a.quiet, "No progress line");

@@ -31,6 +31,13 @@ endfunction()
 
 sph_add_mpi_test(test_distributed_unit LABEL unit RANKS "1;2;3" SOURCES test_collectives.cpp)
 sph_add_mpi_test(test_decomposition LABEL unit RANKS "1;2;3" SOURCES test_decomposition.cpp)
+# GPU ranks sharing the host's GPU (label gpu: skipped without one, scripts/gpu-check.sh runs them).
+sph_add_mpi_test(test_gpu_ranks LABEL gpu RANKS "1;2;3" SOURCES test_gpu_ranks.cpp LIBS sph_solver TIMEOUT 900)
+foreach(np 1 2 3)
+  # Reported as skipped, not passed, where the tests skip for want of a GPU (the skip message
+  # of verification/support/require_gpu.hpp; with SPH_REQUIRE_GPU=1 they fail instead).
+  set_tests_properties(test_gpu_ranks_np${np} PROPERTIES SKIP_REGULAR_EXPRESSION "no usable GPU: ")
+endforeach()
 
 # sph-mpi end to end against sph (python3 with h5py and numpy: Debian's /usr/bin/python3 first,
 # as validation/analysis does, since the first python3 on PATH may be a pyenv one without them).

@@ -15,7 +15,7 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "sph/distributed/mpi_cpu_domain.hpp"
+#include "sph/distributed/mpi_domain.hpp"
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/distributed/mpi_session.hpp"
 #include "sph/particles/generate.hpp"
@@ -27,7 +27,7 @@ namespace {
 
 using sph::distributed::DecompositionOptions;
 using sph::distributed::DistributedCpuEngine;
-using sph::distributed::MpiCpuDomain;
+using sph::distributed::MpiDomain;
 using sph::distributed::SlabDecomposition;
 
 int world_rank() {
@@ -232,7 +232,7 @@ TEST(Rebalance, ASkewedStartIsRecutByCountAtTheFirstBuild) {
                                                                          &skewed);
   EXPECT_EQ(d.domain->stats().rebalances, 1);
   expect_each_particle_once(*d.engine, generated.size(), "after the rebalance");
-  const SlabDecomposition balanced = MpiCpuDomain::initial(generated, 0, world_size());
+  const SlabDecomposition balanced = MpiDomain::initial(generated, 0, world_size());
   EXPECT_EQ(d.domain->slabs().cuts, balanced.cuts) << "the rebalance cuts as the initial decomposition does";
   EXPECT_LT(d.domain->imbalance(), 0.5);
 }

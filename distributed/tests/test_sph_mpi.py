@@ -13,8 +13,9 @@
 - a decomposed run stopped by SIGINT writes a checkpoint and continues with `--restart` (as many
   ranks as wrote it; others, and `sph`, are refused) to the time series, snapshots and summary
   of the uninterrupted run, bit for bit;
-- bad input (a broken scene, a missing file, an existing -o, --engine gpu, --restart of a
-  completed run) ends every rank with status 2 and one message, without hanging.
+- bad input (a broken scene, a missing file, an existing -o, an unknown --engine, --engine gpu
+  where no GPU is usable, --restart of a completed run) ends every rank with status 2 and one
+  message, without hanging.
 
 Usage: test_sph_mpi.py MPIEXEC SPH SPH_MPI SOURCE_DIR  (exit 77: skipped, e.g. no h5py)
 """
@@ -46,6 +47,14 @@ RANK_COUNT_ROUND_OFF = 1e-10
 TIMEOUT = 300
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def gpu_present():
+    """True where `sph run --engine gpu` could run (nvidia-smi lists a GPU)."""
+    try:
+        return subprocess.run(["nvidia-smi", "-L"], capture_output=True, timeout=30).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
 
 
 def mpirun(np_, *args, timeout=TIMEOUT, rank_status_dir=None):
@@ -292,13 +301,16 @@ class SphMpi(unittest.TestCase):
                              os.path.join(self.tmp, "bad1")],
             "missing file": ["run", os.path.join(self.tmp, "no-such.yaml"), "-o", os.path.join(self.tmp, "bad2")],
             "existing -o": ["run", SCENE, "-o", existing],
+            "engine": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--engine", "tpu"],
             "gpu": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--engine", "gpu"],
             "restart": ["run", "--restart", self.np2],
             "restart -o": ["run", "--restart", self.np2, "-o", os.path.join(self.tmp, "bad4")],
         }
         expected = {"broken scene": "did you mean 'poisson_ratio'", "missing file": "no-such.yaml", "existing -o": "not empty",
-                    "gpu": "GPU ranks are not implemented", "restart": "the run has completed",
+                    "engine": "allowed: cpu, gpu", "gpu": "has no usable GPU", "restart": "the run has completed",
                     "restart -o": "-o is not allowed"}
+        if gpu_present():
+            del cases["gpu"]  # a GPU machine runs it (verification/gpu/test_sph_mpi_gpu.py)
         for what, args in cases.items():
             with self.subTest(what):
                 status_dir = tempfile.mkdtemp(dir=self.tmp)

@@ -8,11 +8,18 @@
 
 namespace sph::solver {
 
-/// Packed kind (low 8 bits) and body index (high 24 bits; 0xFFFFFF for none).
+/// Packed kind (low 7 bits), ghost flag (bit 7) and body index (high 24 bits; 0xFFFFFF for
+/// none). A ghost (a read-only copy of another subdomain's particle, gpu_domain.hpp) is read by
+/// the neighbour loops and skipped by every kernel that integrates, updates or sums.
+constexpr std::uint32_t kGhostTagBit = 0x80;
 __host__ __device__ inline std::uint32_t pack_tag(std::uint8_t kind, std::int32_t body) {
   return static_cast<std::uint32_t>(kind) | (static_cast<std::uint32_t>(body < 0 ? 0xFFFFFF : body) << 8);
 }
-__host__ __device__ inline std::uint8_t tag_kind(std::uint32_t tag) { return static_cast<std::uint8_t>(tag & 0xFF); }
+__host__ __device__ inline std::uint8_t tag_kind(std::uint32_t tag) { return static_cast<std::uint8_t>(tag & 0x7F); }
+__host__ __device__ inline bool tag_is_ghost(std::uint32_t tag) { return (tag & kGhostTagBit) != 0; }
+__host__ __device__ inline std::uint32_t with_ghost_flag(std::uint32_t tag, bool ghost) {
+  return ghost ? (tag | kGhostTagBit) : (tag & ~kGhostTagBit);
+}
 __host__ __device__ inline std::int32_t tag_body(std::uint32_t tag) {
   const std::uint32_t b = tag >> 8;
   return b == 0xFFFFFF ? -1 : static_cast<std::int32_t>(b);

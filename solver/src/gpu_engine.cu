@@ -16,173 +16,14 @@
 // the step's scalars anyway; at the end of a step with a count, or with a bad body, the particles
 // are copied to the host and report_instability() names the lowest-id bad one. No extra pass over
 // memory, no extra register in pass A.
-#include <cub/device/device_radix_sort.cuh>
-
-#include <algorithm>
-#include <cmath>
-#include <cstring>
-#include <sstream>
-#include <stdexcept>
-#include <utility>
-#include <vector>
-
-#include "cuda_check.cuh"
-#include "device_buffer.cuh"
-#include "device_views.cuh"
-#include "gpu_kernels.cuh"
-#include "sph/bodies/host_rigid_body.hpp"
-#include "sph/run/engine_state.hpp"
-#include "sph/run/watchdog.hpp"
-#include "sph/solver/gpu_engine.hpp"
+//
+// Decomposed run (GpuEngineOptions::domain, gpu_domain.hpp, gpu_engine_domain.cu): every sort
+// first redistributes the particles over the subdomains, the ghosts are refreshed before each
+// pass, and the step's sums and maxima are reduced over the subdomains.
+#include "gpu_engine_t.cuh"
 
 namespace sph::solver {
-
-namespace {
-
-constexpr int kBlock = 128;
-
-inline unsigned blocks_for(std::size_t n, int block = kBlock) {
-  return static_cast<unsigned>((n + static_cast<std::size_t>(block) - 1) / static_cast<std::size_t>(block));
-}
-
-inline float bits_to_float(unsigned int b) {
-  float f;
-  std::memcpy(&f, &b, sizeof f);
-  return f;
-}
-
-/// Start/stop CUDA events of one phase; accumulates elapsed device time at each step's end.
-class PhaseTimer {
- public:
-  PhaseTimer() = default;
-  ~PhaseTimer() {
-    for (cudaEvent_t e : events_) cudaEventDestroy(e);
-  }
-  PhaseTimer(const PhaseTimer&) = delete;
-  PhaseTimer& operator=(const PhaseTimer&) = delete;
-  void enable() {
-    enabled_ = true;
-  }
-  void start() { record(); }
-  void stop() { record(); }
-  /// Adds the time between each start/stop pair recorded since the last collect (synchronises).
-  double collect() {
-    double total = 0;
-    if (used_ == 0) return 0;
-    SPH_CUDA_CHECK(cudaEventSynchronize(events_[used_ - 1]));
-    for (std::size_t k = 0; k + 1 < used_; k += 2) {
-      float ms = 0;
-      SPH_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[k], events_[k + 1]));
-      total += ms;
-    }
-    used_ = 0;
-    return total;
-  }
-
- private:
-  void record() {
-    if (!enabled_) return;
-    if (used_ == events_.size()) {
-      cudaEvent_t e;
-      SPH_CUDA_CHECK(cudaEventCreate(&e));
-      events_.push_back(e);
-    }
-    SPH_CUDA_CHECK(cudaEventRecord(events_[used_++]));
-  }
-  bool enabled_ = false;
-  std::vector<cudaEvent_t> events_;
-  std::size_t used_ = 0;
-};
-
-template <class Real>
-class GpuEngineT final : public GpuEngine {
- public:
-  GpuEngineT(const Scene& scene, const ParticleSet& particles, const GpuEngineOptions& options);
-  ~GpuEngineT() override = default;
-
-  void step() override;
-  StepDiagnostics diagnostics() override;
-  std::vector<BodyDiagnostics> body_diagnostics() override;
-  void copy_particles(ParticleSet& out) override;
-  void release_bodies() override;
-  void hold_bodies() override;
-  void set_settling(bool on) override { settling_ = on; }
-  void save_state(EngineState& out) override;
-  void restore_state(const EngineState& state) override;
-  double time() const override { return time_; }
-  std::int64_t step_count() const override { return step_; }
-  std::size_t particle_count() const override { return n_; }
-  std::string name() const override { return "gpu"; }
-  std::string precision() const override { return sizeof(Real) == 4 ? "float32" : "float64"; }
-  std::string device_description() const override { return gpu_description(options_.device); }
-  GpuPhaseTimes phase_times() const override { return phases_; }
-  void reset_phase_times() override { phases_ = {}; }
-
- private:
-  ParticleView<Real> view() const;
-  CellView cell_view() const;
-  /// The packed 4-vector buffers with their checkpoint names.
-  std::vector<std::pair<const char*, DeviceBuffer<Real4<Real>>*>> fields4() {
-    return {{"position_mass", &position_mass_},
-            {"velocity_density", &velocity_density_},
-            {"stress_a", &stress_a_},
-            {"stress_b", &stress_b_},
-            {"stress_c", &stress_c_},
-            {"acceleration_strain", &acceleration_strain_},
-            {"position_low_density_next", &position_low_density_next_}};
-  }
-  void sort_particles(double step_displacement = 0);
-  void upload_poses();
-  void set_body_particle_velocities();
-  void pass_strain_rate(Real dt);
-  void pass_momentum(Real half_dt_next_kick);
-  int octant_bits() const { return options_.sort_by_octant ? 3 : 0; }
-  template <class F>
-  void with_device_kernel(F&& f) const;
-  [[noreturn]] void report_unstable();
-
-  Scene scene_;
-  GpuEngineOptions options_;
-  std::size_t n_ = 0;
-  DruckerPragerMaterial<Real> material_;
-  double h_, dp_, c0_;
-  double search_radius_;  ///< 2h + the margin for motion since the last sort
-  double cell_size_;      ///< search_radius_ / options_.cells_per_search_radius
-  // Particle state as packed 4-vectors (device_views.cuh).
-  DeviceBuffer<Real4<Real>> position_mass_, velocity_density_, stress_a_, stress_b_, stress_c_, acceleration_strain_,
-      position_low_density_next_;
-  DeviceBuffer<std::uint32_t> tag_;
-  DeviceBuffer<std::int32_t> id_;
-  // Sorting and cells.
-  DeviceBuffer<std::uint32_t> keys_[2], order_[2], cell_begin_;
-  DeviceBuffer<unsigned char> sort_temp_;
-  DeviceBuffer<Real4<Real>> scratch4_;
-  DeviceBuffer<std::uint32_t> scratch_u32_;
-  DeviceBuffer<int> box_;
-  int dims_[3] = {1, 1, 1};
-  int sorted_key_buffer_ = 0;
-  double displacement_bound_ = 1e300;  // forces a sort before the first pass
-  // Bodies.
-  std::vector<HostRigidBody> bodies_;
-  std::vector<double> body_reach_;  ///< largest distance of a body particle from its centre of mass
-  DeviceBuffer<BodyPose<Real>> poses_;
-  DeviceBuffer<Real> body_offsets_;
-  std::uint32_t first_body_id_ = 0;
-  // Step reductions.
-  DeviceBuffer<StepScalars> scalars_;
-  DeviceBuffer<EnergySums> energy_sums_;
-  StepScalars last_{};
-  double max_speed_ = 0, max_accel_ = 0;
-  double runaway_speed_ = 0;        ///< watchdog bound (resolved_runaway_speed)
-  bool settling_ = false;
-  double time_ = 0, dt_ = 0;
-  std::int64_t step_ = 0;
-  EnergyBudget accumulated_;
-  double viscous_power_ = 0, as_power_ = 0, soil_mass_ = 0;
-  Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
-  PhaseTimer sort_timer_, integration_timer_, pass_a_timer_, pass_b_timer_;
-  GpuPhaseTimes phases_;
-};
+namespace detail {
 
 template <class Real>
 ParticleView<Real> GpuEngineT<Real>::view() const {
@@ -210,7 +51,7 @@ void GpuEngineT<Real>::with_device_kernel(F&& f) const {
 
 template <class Real>
 GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const GpuEngineOptions& options)
-    : scene_(scene), options_(options), n_(ps.size()) {
+    : scene_(scene), options_(options), n_(ps.size()), owned_(ps.size()) {
   SPH_CUDA_CHECK(cudaSetDevice(options_.device));
   if (options_.profile_phases)
     for (PhaseTimer* t : {&sort_timer_, &integration_timer_, &pass_a_timer_, &pass_b_timer_}) t->enable();
@@ -226,8 +67,18 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   cell_size_ = search_radius_ / options_.cells_per_search_radius;
   c0_ = p_wave_speed(m, scene_.material.density_kg_m3);
   runaway_speed_ = resolved_runaway_speed(scene_);
+  if (decomposed() && options_.whole_run == nullptr)
+    throw std::invalid_argument("GPU engine: a subdomain engine needs the whole run's particles (whole_run)");
+  // Body-frame offsets, body reach and soil mass are properties of the whole run's particles.
+  const ParticleSet& whole = decomposed() ? *options_.whole_run : ps;
   // The watchdog's test of the initial state, before the sort or a pass could trip over it.
-  if (!particles_are_sane(ps, runaway_speed_)) report_instability(ps, {}, scene_, 0, 0.0);
+  if (!decomposed()) {
+    if (!particles_are_sane(ps, runaway_speed_)) report_instability(ps, {}, scene_, 0, 0.0);
+  } else {
+    double bad = particles_are_sane(ps, runaway_speed_) ? 0.0 : 1.0;
+    global_sum(&bad, 1);
+    if (bad > 0) throw SimulationUnstable(options_.domain->agree_on_instability(find_instability(ps, {}, scene_, 0, 0.0)));
+  }
   try {
     auto upload4 = [this](DeviceBuffer<Real4<Real>>& d, const char* name, auto&& component) {
       std::vector<Real4<Real>> h(n_);
@@ -255,26 +106,29 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
     upload4(acceleration_strain_, "accelerations", [&](std::size_t i, int c) { return c == 3 ? ps.plastic_strain[i] : 0.0; });
     std::vector<std::uint32_t> tags(n_);
     std::vector<std::int32_t> ids(n_);
-    std::vector<Real> offsets;
-    first_body_id_ = static_cast<std::uint32_t>(n_);
     for (std::size_t i = 0; i < n_; ++i) {
       tags[i] = pack_tag(ps.kind[i], ps.body_id[i]);
       ids[i] = static_cast<std::int32_t>(ps.id[i]);
-      if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::soil)) soil_mass_ += ps.mass[i];
-      if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body))
-        first_body_id_ = std::min(first_body_id_, static_cast<std::uint32_t>(ps.id[i]));
+    }
+    const std::size_t all = whole.size();
+    std::vector<Real> offsets;
+    first_body_id_ = static_cast<std::uint32_t>(all);
+    for (std::size_t i = 0; i < all; ++i) {
+      if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::soil)) soil_mass_ += whole.mass[i];
+      if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body))
+        first_body_id_ = std::min(first_body_id_, static_cast<std::uint32_t>(whole.id[i]));
     }
     // Body-frame offsets indexed by id - first_body_id (bodies are generated last, contiguously).
     std::size_t body_particles = 0;
-    for (std::size_t i = 0; i < n_; ++i) body_particles += ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body);
+    for (std::size_t i = 0; i < all; ++i) body_particles += whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body);
     offsets.assign(3 * std::max<std::size_t>(body_particles, 1), Real(0));
-    for (std::size_t i = 0; i < n_; ++i)
-      if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
-        const std::size_t slot = static_cast<std::size_t>(ps.id[i]) - first_body_id_;
+    for (std::size_t i = 0; i < all; ++i)
+      if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
+        const std::size_t slot = static_cast<std::size_t>(whole.id[i]) - first_body_id_;
         if (slot >= body_particles) throw std::logic_error("GPU engine: body particles are not contiguous in id");
-        offsets[3 * slot] = static_cast<Real>(ps.body_rx[i]);
-        offsets[3 * slot + 1] = static_cast<Real>(ps.body_ry[i]);
-        offsets[3 * slot + 2] = static_cast<Real>(ps.body_rz[i]);
+        offsets[3 * slot] = static_cast<Real>(whole.body_rx[i]);
+        offsets[3 * slot + 1] = static_cast<Real>(whole.body_ry[i]);
+        offsets[3 * slot + 2] = static_cast<Real>(whole.body_rz[i]);
       }
     tag_.allocate(n_, "tags"); tag_.upload(tags);
     id_.allocate(n_, "ids"); id_.upload(ids);
@@ -303,12 +157,14 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   const double z_surface = bed_surface_z(scene_);
   for (const BodyParams& b : scene_.bodies) bodies_.push_back(make_host_rigid_body(b, z_surface));
   body_reach_.assign(bodies_.size(), 0.0);
-  for (std::size_t i = 0; i < n_; ++i)
-    if (ps.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
-      const double r = std::sqrt(ps.body_rx[i] * ps.body_rx[i] + ps.body_ry[i] * ps.body_ry[i] + ps.body_rz[i] * ps.body_rz[i]);
-      double& reach = body_reach_[static_cast<std::size_t>(ps.body_id[i])];
+  for (std::size_t i = 0; i < whole.size(); ++i)
+    if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
+      const double r = std::sqrt(whole.body_rx[i] * whole.body_rx[i] + whole.body_ry[i] * whole.body_ry[i] +
+                                 whole.body_rz[i] * whole.body_rz[i]);
+      double& reach = body_reach_[static_cast<std::size_t>(whole.body_id[i])];
       reach = std::max(reach, r);
     }
+  global_count_ = decomposed() ? options_.domain->global_particle_count(owned_) : n_;
   release_bodies();  // sets velocities per motion and uploads poses
   // Initial R from the initial stress and a^0 from a first momentum pass.
   sort_particles();
@@ -316,15 +172,10 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   // dt = 0: the DP update leaves the stress as it is; it yields R and rho_next = rho.
   pass_strain_rate(Real(0));
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel (initial)");
+  refresh_ghosts(HaloStage::momentum);
   pass_momentum(Real(0));
+  options_.whole_run = nullptr;  // read only while constructing
   if (last_.unstable_count > 0) report_unstable();
-}
-
-template <class Real>
-void GpuEngineT<Real>::report_unstable() {
-  ParticleSet host;
-  copy_particles(host);
-  report_instability(host, bodies_, scene_, step_, time_);
 }
 
 template <class Real>
@@ -371,6 +222,7 @@ void GpuEngineT<Real>::sort_particles(double step_displacement) {
   cell_size_ = search_radius_ / options_.cells_per_search_radius;
   sort_timer_.start();
   ++phases_.sorts;
+  if (decomposed()) redistribute();
   const int big = 0x7FFFFFFF;
   const int init[6] = {big, big, big, -big, -big, -big};
   SPH_CUDA_CHECK(cudaMemcpy(box_.get(), init, sizeof init, cudaMemcpyHostToDevice));
@@ -404,6 +256,7 @@ void GpuEngineT<Real>::sort_particles(double step_displacement) {
   SPH_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(sort_temp_.get(), temp_bytes, k, v, static_cast<int>(n_), 0, bits));
   sorted_key_buffer_ = k.Current() == keys_[0].get() ? 0 : 1;
   const std::uint32_t* order = v.Current();
+  if (decomposed()) locate_halo(order, v.Alternate());
   const unsigned g = blocks_for(n_, 256);
   // R (in stress_b/c) is recomputed by pass A before pass B reads it, but it shares the
   // 4-vectors with the stress, so all of them travel.
@@ -458,6 +311,7 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
   SPH_CUDA_CHECK_LAUNCH("momentum_kernel");
   pass_b_timer_.stop();
   SPH_CUDA_CHECK(cudaMemcpy(&last_, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
+  reduce_momentum_scalars();
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     bodies_[b].force = {last_.body[b][0], last_.body[b][1], last_.body[b][2]};
     bodies_[b].torque = {last_.body[b][3], last_.body[b][4], last_.body[b][5]};
@@ -496,7 +350,9 @@ void GpuEngineT<Real>::step() {
   // cells wide enough for at least this whole step (2h + max(skin, 2.2 x this step)), so no
   // pair within 2h can be missed even when one step moves a particle more than skin/2.
   const double step_displacement = (vmax + amax_particles * dt) * dt;
-  if (displacement_bound_ + step_displacement > 0.5 * (search_radius_ - 2.0 * h_)) sort_particles(step_displacement);
+  double resort = displacement_bound_ + step_displacement > 0.5 * (search_radius_ - 2.0 * h_) ? 1.0 : 0.0;
+  global_max(&resort, 1);  // the same on every subdomain anyway (global maxima, replicated bodies)
+  if (resort > 0) sort_particles(step_displacement);
   displacement_bound_ += step_displacement;
 
   const Vec3<double> gravity{0.0, 0.0, -g};
@@ -519,14 +375,17 @@ void GpuEngineT<Real>::step() {
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel");
   integration_timer_.stop();
+  refresh_ghosts(HaloStage::velocity_gradient);
   pass_a_timer_.start();
   pass_strain_rate(static_cast<Real>(dt));
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel");
   pass_a_timer_.stop();
   StepScalars first{};
   SPH_CUDA_CHECK(cudaMemcpy(&first, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
-  accumulated_.plastic_dissipated += first.plastic_work;
-  accumulated_.damping_removed += first.damping_removed;
+  double first_sums[2] = {first.plastic_work, first.damping_removed};
+  global_sum(first_sums, 2);
+  accumulated_.plastic_dissipated += first_sums[0];
+  accumulated_.damping_removed += first_sums[1];
   for (HostRigidBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
   upload_poses();
   integration_timer_.start();
@@ -534,6 +393,7 @@ void GpuEngineT<Real>::step() {
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (drift)");
   integration_timer_.stop();
+  refresh_ghosts(HaloStage::momentum);
   pass_momentum(half);
   const unsigned int unstable = last_.unstable_count;
   for (HostRigidBody& b : bodies_) sph::kick(b, gravity, 0.5 * dt);
@@ -548,6 +408,7 @@ void GpuEngineT<Real>::step() {
   integration_timer_.stop();
   StepScalars last_kick{};
   SPH_CUDA_CHECK(cudaMemcpy(&last_kick, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
+  if (settling_) global_sum(&last_kick.damping_removed, 1);  // zero everywhere without damping
   accumulated_.damping_removed += last_kick.damping_removed;
   accumulated_.viscous_dissipated += 0.5 * dt * (viscous_start + viscous_power_);
   accumulated_.artificial_stress_work += 0.5 * dt * (as_start + as_power_);
@@ -577,6 +438,18 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
   SPH_CUDA_CHECK_LAUNCH("energy_kernel");
   EnergySums s{};
   SPH_CUDA_CHECK(cudaMemcpy(&s, energy_sums_.get(), sizeof s, cudaMemcpyDeviceToHost));
+  if (decomposed()) {
+    double sums[7] = {s.kinetic_soil, s.gravitational_soil, s.elastic, s.momentum[0], s.momentum[1], s.momentum[2],
+                      static_cast<double>(s.non_finite)};
+    global_sum(sums, 7);
+    double speed2 = static_cast<double>(bits_to_float(s.max_speed2_bits));
+    global_max(&speed2, 1);
+    s.kinetic_soil = sums[0]; s.gravitational_soil = sums[1]; s.elastic = sums[2];
+    s.momentum[0] = sums[3]; s.momentum[1] = sums[4]; s.momentum[2] = sums[5];
+    s.non_finite = static_cast<int>(sums[6]);
+    const float f = static_cast<float>(speed2);
+    std::memcpy(&s.max_speed2_bits, &f, sizeof f);
+  }
   // Only a state no step has checked can hold one (the initial state): the steps' watchdog
   // stops a run at the first bad step.
   if (s.non_finite > 0) report_unstable();
@@ -600,7 +473,14 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
 
 template <class Real>
 void GpuEngineT<Real>::copy_particles(ParticleSet& out) {
-  out.resize(n_);
+  std::vector<std::uint32_t> tags(n_);
+  std::vector<std::int32_t> ids(n_);
+  tag_.download(tags.data(), n_);
+  id_.download(ids.data(), n_);
+  std::vector<std::size_t> at;  // the owned particles (all of them without a domain)
+  at.reserve(n_);
+  for (std::size_t i = 0; i < n_; ++i)
+    if (!tag_is_ghost(tags[i])) at.push_back(i);
   std::vector<Real4<Real>> x(n_), low(n_), v(n_), sa(n_), sb(n_), ae(n_);
   position_mass_.download(x.data(), n_);
   position_low_density_next_.download(low.data(), n_);
@@ -608,159 +488,30 @@ void GpuEngineT<Real>::copy_particles(ParticleSet& out) {
   stress_a_.download(sa.data(), n_);
   stress_b_.download(sb.data(), n_);
   acceleration_strain_.download(ae.data(), n_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    out.x[i] = static_cast<double>(x[i].x) + static_cast<double>(low[i].x);
-    out.y[i] = static_cast<double>(x[i].y) + static_cast<double>(low[i].y);
-    out.z[i] = static_cast<double>(x[i].z) + static_cast<double>(low[i].z);
-    out.mass[i] = x[i].w;
-    out.vx[i] = v[i].x; out.vy[i] = v[i].y; out.vz[i] = v[i].z; out.density[i] = v[i].w;
-    out.sxx[i] = sa[i].x; out.syy[i] = sa[i].y; out.szz[i] = sa[i].z; out.sxy[i] = sa[i].w;
-    out.syz[i] = sb[i].x; out.sxz[i] = sb[i].y;
-    out.plastic_strain[i] = ae[i].w;
-  }
-  std::vector<std::uint32_t> tags(n_);
-  std::vector<std::int32_t> ids(n_);
-  tag_.download(tags.data(), n_);
-  id_.download(ids.data(), n_);
-  for (std::size_t i = 0; i < n_; ++i) {
-    out.kind[i] = tag_kind(tags[i]);
-    out.body_id[i] = tag_body(tags[i]);
-    out.id[i] = ids[i];
-    out.body_rx[i] = out.body_ry[i] = out.body_rz[i] = 0;
+  out.resize(at.size());
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const std::size_t i = at[k];
+    out.x[k] = static_cast<double>(x[i].x) + static_cast<double>(low[i].x);
+    out.y[k] = static_cast<double>(x[i].y) + static_cast<double>(low[i].y);
+    out.z[k] = static_cast<double>(x[i].z) + static_cast<double>(low[i].z);
+    out.mass[k] = x[i].w;
+    out.vx[k] = v[i].x; out.vy[k] = v[i].y; out.vz[k] = v[i].z; out.density[k] = v[i].w;
+    out.sxx[k] = sa[i].x; out.syy[k] = sa[i].y; out.szz[k] = sa[i].z; out.sxy[k] = sa[i].w;
+    out.syz[k] = sb[i].x; out.sxz[k] = sb[i].y;
+    out.plastic_strain[k] = ae[i].w;
+    out.kind[k] = tag_kind(tags[i]);
+    out.body_id[k] = tag_body(tags[i]);
+    out.id[k] = ids[i];
+    out.body_rx[k] = out.body_ry[k] = out.body_rz[k] = 0;
   }
 }
 
-// The engine part of the state (EngineState::data), in the device's storage order and number
-// type: the seven packed 4-vectors (position high words and mass, velocity and density, stress
-// and R, acceleration and accumulated plastic strain, position low words and pass A's density),
-// tags, ids, the cell key of each particle from the last sort with the grid's dims, search radius
-// and cell size (restored as they were, the cell table is rebuilt from the keys: the candidates of
-// every particle and their order are those of the saving engine), the displacement bound since the
-// last sort (the next sort comes at the same step), and the maxima and powers of the last pass B.
-// R, pass A's density and the sort's order and scratch buffers are recomputed before being read.
-template <class Real>
-void GpuEngineT<Real>::save_state(EngineState& out) {
-  static_assert(sizeof(Real4<Real>) == 4 * sizeof(Real), "packed 4-vectors");
-  out = EngineState{};
-  out.engine = name();
-  out.precision = precision();
-  out.particle_count = n_;
-  out.step = step_;
-  out.time_s = time_;
-  out.dt_s = dt_;
-  out.settling = settling_;
-  for (const HostRigidBody& b : bodies_) out.bodies.push_back(body_state(b));
-  out.accumulated = accumulated_;
-  out.wall_force = wall_force_;
-  out.wall_impulse = wall_impulse_;
-  out.gravity_impulse = gravity_impulse_;
-  StateRecord& r = out.data;
-  std::vector<Real4<Real>> h(n_);
-  for (auto [name, buffer] : fields4()) {
-    buffer->download(h.data(), n_);
-    r.set_array(name, reinterpret_cast<const Real*>(h.data()), n_, 4);
-  }
-  std::vector<std::uint32_t> u(n_);
-  tag_.download(u.data(), n_);
-  r.set_array("tag", u);
-  keys_[sorted_key_buffer_].download(u.data(), n_);
-  r.set_array("cell_key", u);
-  std::vector<std::int32_t> ids(n_);
-  id_.download(ids.data(), n_);
-  r.set_array("id", ids);
-  for (int a = 0; a < 3; ++a) r.set_integer(std::string("cell_dims_") + "xyz"[a], dims_[a]);
-  r.set_real("search_radius_m", search_radius_);
-  r.set_real("cell_size_m", cell_size_);
-  r.set_real("displacement_bound_m", displacement_bound_);
-  r.set_real("max_speed_m_s", max_speed_);
-  r.set_real("max_accel_m_s2", max_accel_);
-  r.set_real("viscous_power_w", viscous_power_);
-  r.set_real("artificial_stress_power_w", as_power_);
-  r.set_real("soil_mass_kg", soil_mass_);
-  r.set_integer("first_body_id", first_body_id_);
-  r.set_integer("sorts", phases_.sorts);
-  r.set_real("option_skin_ratio", options_.skin_ratio);
-  r.set_integer("option_cells_per_search_radius", options_.cells_per_search_radius);
-  r.set_integer("option_sort_by_octant", options_.sort_by_octant ? 1 : 0);
-  r.set_integer("option_strain_rate_loop", static_cast<int>(options_.strain_rate_loop));
-  r.set_integer("option_force_loop", static_cast<int>(options_.force_loop));
-  r.set_integer("option_track_wall_reaction", options_.track_wall_reaction ? 1 : 0);
-}
+template class GpuEngineT<float>;
+template class GpuEngineT<double>;
 
-template <class Real>
-void GpuEngineT<Real>::restore_state(const EngineState& s) {
-  require_compatible(s, name(), precision(), n_, bodies_.size());
-  const StateRecord& r = s.data;
-  if (r.real("option_skin_ratio") != options_.skin_ratio ||
-      r.integer("option_cells_per_search_radius") != options_.cells_per_search_radius ||
-      r.integer("option_sort_by_octant") != (options_.sort_by_octant ? 1 : 0) ||
-      r.integer("option_strain_rate_loop") != static_cast<int>(options_.strain_rate_loop) ||
-      r.integer("option_force_loop") != static_cast<int>(options_.force_loop) ||
-      r.integer("option_track_wall_reaction") != (options_.track_wall_reaction ? 1 : 0))
-    throw std::runtime_error("cannot restore the engine state from " + r.source +
-                             ": it was saved with other GPU engine options (cells, sort, loops or wall reactions)");
-  if (r.integer("first_body_id") != static_cast<std::int64_t>(first_body_id_))
-    throw std::runtime_error("cannot restore the engine state from " + r.source +
-                             ": its body particles were generated differently");
-  // Everything is read and checked on the host before the device is touched.
-  std::vector<std::vector<Real4<Real>>> h;
-  for (auto [name, buffer] : fields4()) {
-    (void)buffer;
-    h.emplace_back(n_);
-    r.get_array(name, reinterpret_cast<Real*>(h.back().data()), n_, 4);
-  }
-  const std::vector<std::uint32_t> tags = r.array<std::uint32_t>("tag", n_);
-  const std::vector<std::uint32_t> keys = r.array<std::uint32_t>("cell_key", n_);
-  const std::vector<std::int32_t> ids = r.array<std::int32_t>("id", n_);
-  int dims[3];
-  std::size_t cells = 1;
-  for (int a = 0; a < 3; ++a) {
-    const std::int64_t d = r.integer(std::string("cell_dims_") + "xyz"[a]);
-    if (d < 1 || d > 0x7FFFFFF0) throw std::runtime_error(r.source + ": cell_dims out of range");
-    dims[a] = static_cast<int>(d);
-    cells *= static_cast<std::size_t>(d);
-  }
-  if (cells > (0x7FFFFFF0u >> octant_bits())) throw std::runtime_error(r.source + ": too many cells");
-  for (std::uint32_t k : keys)
-    if ((k >> octant_bits()) >= cells) throw std::runtime_error(r.source + ": a cell key lies outside the grid");
+}  // namespace detail
 
-  std::size_t k = 0;
-  for (auto [name, buffer] : fields4()) {
-    (void)name;
-    buffer->upload(h[k++]);
-  }
-  tag_.upload(tags);
-  id_.upload(ids);
-  keys_[0].upload(keys);
-  sorted_key_buffer_ = 0;
-  for (int a = 0; a < 3; ++a) dims_[a] = dims[a];
-  if (cell_begin_.size() < cells + 1) cell_begin_.allocate(cells + 1, "cell table");
-  cell_begin_kernel<<<blocks_for(n_ + 1, 256), 256>>>(keys_[0].get(), static_cast<std::uint32_t>(n_),
-                                                      static_cast<std::uint32_t>(cells), octant_bits(), cell_begin_.get());
-  SPH_CUDA_CHECK_LAUNCH("cell_begin_kernel (restore)");
-  search_radius_ = r.real("search_radius_m");
-  cell_size_ = r.real("cell_size_m");
-  displacement_bound_ = r.real("displacement_bound_m");
-  max_speed_ = r.real("max_speed_m_s");
-  max_accel_ = r.real("max_accel_m_s2");
-  viscous_power_ = r.real("viscous_power_w");
-  as_power_ = r.real("artificial_stress_power_w");
-  soil_mass_ = r.real("soil_mass_kg");
-  phases_ = {};
-  phases_.sorts = r.integer("sorts");
-  for (std::size_t b = 0; b < bodies_.size(); ++b) restore_body_state(bodies_[b], s.bodies[b]);
-  step_ = s.step;
-  time_ = s.time_s;
-  dt_ = s.dt_s;
-  settling_ = s.settling;
-  accumulated_ = s.accumulated;
-  wall_force_ = s.wall_force;
-  wall_impulse_ = s.wall_impulse;
-  gravity_impulse_ = s.gravity_impulse;
-  upload_poses();
-}
-
-}  // namespace
+using detail::GpuEngineT;
 
 bool gpu_engine_built() { return true; }
 

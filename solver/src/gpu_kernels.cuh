@@ -100,8 +100,9 @@ __global__ void __launch_bounds__(kBlock) kick_drift_kernel(ParticleView<Real> p
                                                             StepScalars* scalars) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double removed = 0;
-  if (i < p.n) {
-    const std::uint8_t kind = tag_kind(p.tag[i]);
+  const std::uint32_t tag = i < p.n ? p.tag[i] : kGhostTagBit;
+  if (!tag_is_ghost(tag)) {
+    const std::uint8_t kind = tag_kind(tag);
     Real4<Real> vr = p.velocity_density[i];
     if (fold_density) vr.w = p.position_low_density_next[i].w;
     if (kind == kSoil) {
@@ -195,7 +196,7 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<
                                                                    Real artificial_stress_epsilon, StepScalars* scalars) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double plastic_work = 0;
-  if (i < p.n) {
+  if (i < p.n && !tag_is_ghost(p.tag[i])) {
     const Real4<Real> xi = p.position_mass[i];
     const Real4<Real> vi = p.velocity_density[i];
     const Real support2 = kernel.support_radius() * kernel.support_radius();
@@ -261,6 +262,7 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
   for (unsigned k = 0; k < 32; ++k) {
     const std::uint32_t i = warp_first + k;
     if (i >= p.n) break;  // uniform over the warp
+    if (tag_is_ghost(p.tag[i])) continue;  // uniform: its owner updates it
     const Real4<Real> xi = p.position_mass[i];
     const Real4<Real> vi = p.velocity_density[i];
     StrainRateSums<Real> part;
@@ -274,7 +276,7 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
   }
   const std::uint32_t i = warp_first + lane;
   double plastic_work = 0;
-  if (i < p.n) plastic_work = finish_strain_rate(p, i, mine, material, dt, artificial_stress_epsilon);
+  if (i < p.n && !tag_is_ghost(p.tag[i])) plastic_work = finish_strain_rate(p, i, mine, material, dt, artificial_stress_epsilon);
   block_add<kBlock>(plastic_work, &scalars->plastic_work);
 }
 
@@ -461,7 +463,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
   MomentumShares shares;
   MomentumTarget<Real> t{};
   t.kind = kWall;
-  const bool valid = i < p.n;
+  const bool valid = i < p.n && !tag_is_ghost(p.tag[i]);  // a ghost's owner computes its a
   if (valid) {
     t = load_target(p, i, constrained_modulus);
     if (t.kind != kWall || walls) {
@@ -498,7 +500,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
     const std::uint32_t i = warp_first + k;
     if (i >= p.n) break;  // uniform over the warp
     const MomentumTarget<Real> t = load_target(p, i, constrained_modulus);
-    if (t.kind == kWall && !walls) continue;
+    if ((t.kind == kWall && !walls) || tag_is_ghost(p.tag[i])) continue;
     MomentumSums<Real> part;
     for_each_neighbour_on_warp(
         cells, i, queue, [&](std::uint32_t j) { return acts_on(p, t, j, support2); },
@@ -514,7 +516,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
   MomentumShares shares;
   MomentumTarget<Real> t{};
   t.kind = kWall;
-  const bool valid = i < p.n;
+  const bool valid = i < p.n && !tag_is_ghost(p.tag[i]);  // a ghost's owner computes its a
   if (valid) {
     t = load_target(p, i, constrained_modulus);
     if (t.kind != kWall || walls) {
@@ -597,6 +599,47 @@ __global__ void bounding_box_kernel(const Real4<Real>* x, std::uint32_t n, int* 
 }
 
 // ---------------------------------------------------------------------------------------
+// Halo of a decomposed run (gpu_domain.hpp): the ghosts' neighbour fields travel as records of
+// `fields` packed 4-vectors, record k = the 4-vectors of particle at[k], field after field.
+
+template <class Real>
+struct HaloFields {
+  static constexpr int kMax = 5;
+  Real4<Real>* field[kMax];
+  int count;
+};
+
+template <class Real>
+__global__ void pack_halo_kernel(HaloFields<Real> f, const std::uint32_t* at, std::uint32_t records, Real4<Real>* out) {
+  const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= records) return;
+  const std::uint32_t i = at[k];
+  for (int c = 0; c < f.count; ++c) out[static_cast<std::size_t>(k) * f.count + c] = f.field[c][i];
+}
+
+template <class Real>
+__global__ void unpack_halo_kernel(HaloFields<Real> f, const std::uint32_t* at, std::uint32_t records,
+                                   const Real4<Real>* in) {
+  const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k >= records) return;
+  const std::uint32_t i = at[k];
+  for (int c = 0; c < f.count; ++c) f.field[c][i] = in[static_cast<std::size_t>(k) * f.count + c];
+}
+
+/// where[order[p]] = p: the sorted position of each particle's pre-sort index.
+__global__ inline void invert_order_kernel(const std::uint32_t* order, std::uint32_t n, std::uint32_t* where) {
+  const std::uint32_t p = blockIdx.x * blockDim.x + threadIdx.x;
+  if (p < n) where[order[p]] = p;
+}
+
+/// out[k] = where[index[k]].
+__global__ inline void map_indices_kernel(const std::uint32_t* where, const std::uint32_t* index, std::uint32_t n,
+                                          std::uint32_t* out) {
+  const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+  if (k < n) out[k] = where[index[k]];
+}
+
+// ---------------------------------------------------------------------------------------
 // Diagnostics: energy and momentum sums in double.
 
 template <class Real, int kBlock>
@@ -604,7 +647,7 @@ __global__ void __launch_bounds__(kBlock) energy_kernel(ParticleView<Real> p, Dr
                                                         Real gravity, EnergySums* sums) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double ke = 0, pe = 0, el = 0, px = 0, py = 0, pz = 0;
-  if (i < p.n) {
+  if (i < p.n && !tag_is_ghost(p.tag[i])) {
     const Sym3<Real> s = stress_of<Real>(p.stress_a[i], p.stress_b[i]);
     const Real4<Real> x = p.position_mass[i], v = p.velocity_density[i];
     const double m = static_cast<double>(x.w);

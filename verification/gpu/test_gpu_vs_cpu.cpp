@@ -17,6 +17,7 @@
 #include <unordered_map>
 
 #include "compare.hpp"
+#include "require_gpu.hpp"
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/particles/particle_kind.hpp"
@@ -30,44 +31,7 @@
 
 namespace {
 
-/// Why no GPU can be used ("" if one can).
-std::string no_gpu_reason() {
-  std::string why;
-  return sph::solver::gpu_usable(&why) ? std::string() : why;
-}
-
-bool gpu_required() {
-  const char* require = std::getenv("SPH_REQUIRE_GPU");
-  return require != nullptr && std::string(require) == "1";
-}
-
-}  // namespace
-
-// A macro, not a function: GTEST_SKIP and FAIL return from the function they are written in.
-#define SPH_SKIP_WITHOUT_GPU()                                                        \
-  do {                                                                                \
-    const std::string why_no_gpu = no_gpu_reason();                                   \
-    if (!why_no_gpu.empty()) {                                                        \
-      if (gpu_required()) FAIL() << "SPH_REQUIRE_GPU=1 but " << why_no_gpu;           \
-      GTEST_SKIP() << "no usable GPU: " << why_no_gpu;                                \
-    }                                                                                 \
-  } while (0)
-
-namespace {
-
-/// A footpad impact with more than 50 000 particles: dp = 4 mm, 0.2 x 0.2 x 0.08 m bed.
-sph::Scene comparison_scene() {
-  sph::Scene s = sph::test::soil_box(0.2, 0.2, 0.08, 0.004);
-  s.name = "gpu-vs-cpu";
-  sph::BodyParams pad;
-  pad.name = "pad";
-  pad.height_m = 0.05;
-  pad.initial_gap_m = 0.0005;
-  pad.position_xy_m = {0.1, 0.1};
-  pad.velocity_m_s = {0.0, 0.0, -4.0};
-  s.bodies.push_back(pad);
-  return s;
-}
+sph::Scene comparison_scene() { return sph::test::gpu_comparison_impact(); }
 
 /// Field arrays indexed by generation id.
 struct Fields {

@@ -41,4 +41,19 @@ inline Scene small_impact(double dp, double diameter, BodyMotion motion, std::ar
   return s;
 }
 
+/// The GPU comparison impact (issue 3: at least 50 000 particles): the default footpad at
+/// 4 m/s, 0.5 mm above a 0.2 x 0.2 x 0.08 m bed at dp = 4 mm.
+inline Scene gpu_comparison_impact() {
+  Scene s = soil_box(0.2, 0.2, 0.08, 0.004);
+  s.name = "gpu-vs-cpu";
+  BodyParams pad;
+  pad.name = "pad";
+  pad.height_m = 0.05;
+  pad.initial_gap_m = 0.0005;
+  pad.position_xy_m = {0.1, 0.1};
+  pad.velocity_m_s = {0.0, 0.0, -4.0};
+  s.bodies.push_back(pad);
+  return s;
+}
+
 }  // namespace sph::test

@@ -29,13 +29,15 @@ class MpiSession {
   int size() const { return size_; }
   /// Ranks of this run on this rank's host (MPI_COMM_TYPE_SHARED), for the default thread count.
   int local_size() const { return local_size_; }
+  /// This rank's index among them (which GPU of the host it takes).
+  int local_rank() const { return local_rank_; }
 
   /// Ends every rank at once (MPI_Abort) after printing `message` on this one: for errors that
   /// leave the ranks out of step (an exception in the middle of a collective step).
   [[noreturn]] static void abort(const std::string& message, int status);
 
  private:
-  int rank_ = 0, size_ = 1, local_size_ = 1;
+  int rank_ = 0, size_ = 1, local_size_ = 1, local_rank_ = 0;
 };
 
 /// values[0 .. k) summed over the ranks in rank order; every rank gets the same bits.

@@ -12,6 +12,8 @@
 
 namespace sph::solver {
 
+class GpuDomain;  // gpu_domain.hpp
+
 enum class GpuPrecision { float32, float64 };
 
 /// thread_per_particle: each thread gathers its particle's candidates (a warp then evaluates
@@ -36,6 +38,12 @@ struct GpuEngineOptions {
   /// cells of half that size (about 58 % of the candidates), 3 scans 343 cells of a third (47 %;
   /// the fastest measured, solver/PERFORMANCE.md run 5).
   int cells_per_search_radius = 3;
+  /// Run as one subdomain of a decomposed bed (gpu_domain.hpp; not owned, must outlive the
+  /// engine); the engine is then built on this subdomain's particles and `whole_run` must point
+  /// at every particle of the run (the body-frame table and the soil mass come from it; only
+  /// read while constructing). nullptr: the engine runs alone.
+  GpuDomain* domain = nullptr;
+  const ParticleSet* whole_run = nullptr;
 };
 
 /// Device time of each phase of the steps taken since the last reset (milliseconds), from CUDA

@@ -1,6 +1,8 @@
 #pragma once
-// reference::CpuDomain over MPI: the slab decomposition, the migration of particles between
-// ranks, the halo (ghosts) and its refresh, the rank-ordered reductions (README.md).
+// reference::CpuDomain and solver::GpuDomain over MPI: the slab decomposition, the migration of
+// particles between ranks, the halo (ghosts) and its refresh, the rank-ordered reductions
+// (README.md). One rank runs one engine, CPU or GPU; the same migration and halo code serves
+// both (the CPU engine's arrays, or a GPU engine's host copy at each of its sorts).
 #include <mpi.h>
 
 #include <cstdint>
@@ -12,6 +14,8 @@
 #include "sph/reference/cpu_domain.hpp"
 #include "sph/reference/cpu_engine.hpp"
 #include "sph/scene/scene.hpp"
+#include "sph/solver/gpu_domain.hpp"
+#include "sph/solver/gpu_engine.hpp"
 
 namespace sph::distributed {
 
@@ -35,10 +39,10 @@ struct DecompositionStats {
   std::int64_t halo_refreshes = 0;
 };
 
-class MpiCpuDomain final : public reference::CpuDomain {
+class MpiDomain final : public reference::CpuDomain, public solver::GpuDomain {
  public:
   /// `slabs` must be the decomposition the engine's initial particles were taken by (initial()).
-  MpiCpuDomain(MPI_Comm comm, SlabDecomposition slabs, DecompositionOptions options = {});
+  MpiDomain(MPI_Comm comm, SlabDecomposition slabs, DecompositionOptions options = {});
 
   /// The initial decomposition of a whole particle set into `parts` slabs along `axis` (every
   /// rank computes it alike from the same set, no communication).
@@ -51,6 +55,11 @@ class MpiCpuDomain final : public reference::CpuDomain {
   void migrate(reference::CpuEngine& engine) override;
   void build_halo(reference::CpuEngine& engine) override;
   void refresh(reference::CpuEngine& engine, reference::HaloStage stage) override;
+  void redistribute(solver::GpuHostParticles<float>& particles) override;
+  void redistribute(solver::GpuHostParticles<double>& particles) override;
+  std::vector<std::uint32_t> halo_send_indices() const override;
+  std::size_t ghost_count() const override;
+  void exchange_halo(const unsigned char* sent, std::size_t record_bytes, unsigned char* received) override;
   InstabilityReport agree_on_instability(const InstabilityReport& local) override;
   std::size_t global_particle_count(std::size_t owned) override;
   /// Entries "rankR.<name>" for every rank R on rank 0 (the engine's and the domain's: axis,
@@ -69,6 +78,13 @@ class MpiCpuDomain final : public reference::CpuDomain {
   double imbalance() const;
 
  private:
+  /// migrate() and build_halo() of a CpuEngine or a GpuHostParticles (owned_count,
+  /// search_radius, resize_particles, for_each_particle_field).
+  template <class Subdomain>
+  void migrate_particles(Subdomain& subdomain);
+  template <class Subdomain>
+  void build_halo_of(Subdomain& subdomain);
+
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   SlabDecomposition slabs_;
@@ -82,8 +98,14 @@ class MpiCpuDomain final : public reference::CpuDomain {
 
 /// One rank's part of a decomposed CPU run: its domain and its engine (which uses the domain).
 struct DistributedCpuEngine {
-  std::unique_ptr<MpiCpuDomain> domain;
+  std::unique_ptr<MpiDomain> domain;
   std::unique_ptr<reference::CpuEngine> engine;
+};
+
+/// One rank's part of a decomposed GPU run: its domain and its GPU engine.
+struct DistributedGpuEngine {
+  std::unique_ptr<MpiDomain> domain;
+  std::unique_ptr<solver::GpuEngine> engine;
 };
 
 /// Decomposes `all` (every rank passes the same set, e.g. generate_particles(scene)) into one
@@ -91,6 +113,12 @@ struct DistributedCpuEngine {
 /// tests), and builds this rank's engine on its slab (collective).
 DistributedCpuEngine make_distributed_cpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
                                                  reference::CpuEngineOptions engine_options = {},
+                                                 DecompositionOptions options = {},
+                                                 const SlabDecomposition* slabs = nullptr);
+
+/// The same for the GPU engine (engine_options.device: the rank's GPU; several ranks may share one).
+DistributedGpuEngine make_distributed_gpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
+                                                 solver::GpuEngineOptions engine_options = {},
                                                  DecompositionOptions options = {},
                                                  const SlabDecomposition* slabs = nullptr);
 

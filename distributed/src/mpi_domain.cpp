@@ -1,4 +1,4 @@
-#include "sph/distributed/mpi_cpu_domain.hpp"
+#include "sph/distributed/mpi_domain.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -117,6 +117,19 @@ std::vector<std::size_t> exchange_counts(MPI_Comm comm, const std::vector<std::v
 
 const std::vector<double>& axis_coordinates(const ParticleSet& p, int axis) { return axis == 0 ? p.x : p.y; }
 
+/// The slab coordinate of the first n particles of a subdomain: the CPU engine's owned
+/// particles, or a GPU engine's host copy (gpu_domain.hpp).
+std::vector<double> slab_coordinates(const CpuEngine& engine, int axis, std::size_t n) {
+  const std::vector<double>& c = axis_coordinates(engine.particles(), axis);
+  return {c.begin(), c.begin() + static_cast<std::ptrdiff_t>(n)};
+}
+template <class Real>
+std::vector<double> slab_coordinates(const solver::GpuHostParticles<Real>& particles, int axis, std::size_t n) {
+  std::vector<double> c(n);
+  for (std::size_t i = 0; i < n; ++i) c[i] = particles.coordinate(i, axis);
+  return c;
+}
+
 // ---- StateRecord as bytes (a checkpoint part travelling to rank 0) ----
 
 class Bytes {
@@ -224,26 +237,26 @@ std::string rank_prefix(int rank) { return "rank" + std::to_string(rank) + "."; 
 
 }  // namespace
 
-MpiCpuDomain::MpiCpuDomain(MPI_Comm comm, SlabDecomposition slabs, DecompositionOptions options)
+MpiDomain::MpiDomain(MPI_Comm comm, SlabDecomposition slabs, DecompositionOptions options)
     : comm_(comm), slabs_(std::move(slabs)), options_(options) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   if (slabs_.parts() != size_)
-    throw std::invalid_argument("MpiCpuDomain: " + std::to_string(slabs_.parts()) + " slabs for " +
+    throw std::invalid_argument("MpiDomain: " + std::to_string(slabs_.parts()) + " slabs for " +
                                 std::to_string(size_) + " ranks");
   send_lists_.assign(static_cast<std::size_t>(size_), {});
   recv_counts_.assign(static_cast<std::size_t>(size_), 0);
   recv_first_.assign(static_cast<std::size_t>(size_), 0);
 }
 
-SlabDecomposition MpiCpuDomain::initial(const ParticleSet& all, int axis, int parts) {
+SlabDecomposition MpiDomain::initial(const ParticleSet& all, int axis, int parts) {
   SlabDecomposition d;
   d.axis = axis;
   d.cuts = cuts_by_count(axis_coordinates(all, axis), parts);
   return d;
 }
 
-ParticleSet MpiCpuDomain::take_slab(const ParticleSet& all, const SlabDecomposition& slabs, int rank) {
+ParticleSet MpiDomain::take_slab(const ParticleSet& all, const SlabDecomposition& slabs, int rank) {
   const std::vector<double>& c = axis_coordinates(all, slabs.axis);
   std::vector<std::size_t> mine;
   for (std::size_t i = 0; i < all.size(); ++i)
@@ -263,17 +276,17 @@ ParticleSet MpiCpuDomain::take_slab(const ParticleSet& all, const SlabDecomposit
   return out;
 }
 
-void MpiCpuDomain::sum(double* values, std::size_t k) { sum_in_rank_order(comm_, values, k); }
+void MpiDomain::sum(double* values, std::size_t k) { sum_in_rank_order(comm_, values, k); }
 
-void MpiCpuDomain::max(double* values, std::size_t k) { max_over_ranks(comm_, values, k); }
+void MpiDomain::max(double* values, std::size_t k) { max_over_ranks(comm_, values, k); }
 
-std::size_t MpiCpuDomain::global_particle_count(std::size_t owned) {
+std::size_t MpiDomain::global_particle_count(std::size_t owned) {
   std::int64_t n = static_cast<std::int64_t>(owned);
   MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT64_T, MPI_SUM, comm_);
   return static_cast<std::size_t>(n);
 }
 
-double MpiCpuDomain::imbalance() const {
+double MpiDomain::imbalance() const {
   if (owned_counts_.empty()) return 0.0;
   double total = 0, most = 0;
   for (std::int64_t c : owned_counts_) {
@@ -283,12 +296,27 @@ double MpiCpuDomain::imbalance() const {
   return total > 0 ? most / (total / static_cast<double>(owned_counts_.size())) - 1.0 : 0.0;
 }
 
-void MpiCpuDomain::migrate(CpuEngine& engine) {
+void MpiDomain::migrate(CpuEngine& engine) { migrate_particles(engine); }
+
+void MpiDomain::build_halo(CpuEngine& engine) { build_halo_of(engine); }
+
+void MpiDomain::redistribute(solver::GpuHostParticles<float>& particles) {
+  migrate_particles(particles);
+  build_halo_of(particles);
+}
+
+void MpiDomain::redistribute(solver::GpuHostParticles<double>& particles) {
+  migrate_particles(particles);
+  build_halo_of(particles);
+}
+
+template <class Subdomain>
+void MpiDomain::migrate_particles(Subdomain& engine) {
   const std::size_t n = engine.owned_count();
   const std::size_t ranks = static_cast<std::size_t>(size_);
   std::vector<int> destination(n);
+  const std::vector<double> c = slab_coordinates(engine, slabs_.axis, n);
   auto assign = [&] {
-    const std::vector<double>& c = axis_coordinates(engine.particles(), slabs_.axis);
     std::vector<std::int64_t> counts(ranks, 0);
     for (std::size_t i = 0; i < n; ++i) {
       destination[i] = slabs_.owner(c[i]);
@@ -301,10 +329,7 @@ void MpiCpuDomain::migrate(CpuEngine& engine) {
   ++stats_.builds;
   const bool periodic = options_.rebalance_every_builds > 0 && stats_.builds % options_.rebalance_every_builds == 0;
   if (size_ > 1 && (imbalance() > balanced_imbalance_ + options_.rebalance_threshold || periodic)) {
-    slabs_.cuts = cuts_by_count(comm_, std::vector<double>(axis_coordinates(engine.particles(), slabs_.axis).begin(),
-                                                           axis_coordinates(engine.particles(), slabs_.axis).begin() +
-                                                               static_cast<std::ptrdiff_t>(n)),
-                                size_);
+    slabs_.cuts = cuts_by_count(comm_, c, size_);
     ++stats_.rebalances;
     assign();
     balanced_imbalance_ = imbalance();
@@ -338,11 +363,12 @@ void MpiCpuDomain::migrate(CpuEngine& engine) {
   stats_.migrated_out += static_cast<std::int64_t>(n - keep.size());
 }
 
-void MpiCpuDomain::build_halo(CpuEngine& engine) {
+template <class Subdomain>
+void MpiDomain::build_halo_of(Subdomain& engine) {
   const std::size_t n = engine.owned_count();
   const std::size_t ranks = static_cast<std::size_t>(size_);
   const double w = engine.search_radius();
-  const std::vector<double>& c = axis_coordinates(engine.particles(), slabs_.axis);
+  const std::vector<double> c = slab_coordinates(engine, slabs_.axis, n);
   for (auto& l : send_lists_) l.clear();
   // Rank s needs particle i if i is within w of its slab: s in [owner(c - w), owner(c + w)].
   for (std::size_t i = 0; i < n; ++i) {
@@ -365,7 +391,7 @@ void MpiCpuDomain::build_halo(CpuEngine& engine) {
   stats_.max_ghosts = std::max(stats_.max_ghosts, stats_.ghosts);
 }
 
-void MpiCpuDomain::refresh(CpuEngine& engine, HaloStage stage) {
+void MpiDomain::refresh(CpuEngine& engine, HaloStage stage) {
   auto fields = [&engine, stage](auto&& f) { engine.for_each_halo_field(stage, f); };
   RecordExchange x;
   x.post(comm_, kTagRefresh, fields, send_lists_, recv_counts_);
@@ -373,7 +399,43 @@ void MpiCpuDomain::refresh(CpuEngine& engine, HaloStage stage) {
   ++stats_.halo_refreshes;
 }
 
-void MpiCpuDomain::gather_state(const StateRecord& local, StateRecord& gathered) {
+std::vector<std::uint32_t> MpiDomain::halo_send_indices() const {
+  std::vector<std::uint32_t> all;
+  for (const auto& l : send_lists_) all.insert(all.end(), l.begin(), l.end());
+  return all;
+}
+
+std::size_t MpiDomain::ghost_count() const {
+  std::size_t g = 0;
+  for (std::size_t c : recv_counts_) g += c;
+  return g;
+}
+
+void MpiDomain::exchange_halo(const unsigned char* sent, std::size_t record_bytes, unsigned char* received) {
+  std::vector<MPI_Request> requests;
+  std::size_t at = 0;
+  for (std::size_t s = 0; s < recv_counts_.size(); ++s) {
+    if (recv_counts_[s] > 0) {
+      requests.emplace_back();
+      MPI_Irecv(received + at, message_size(recv_counts_[s] * record_bytes), MPI_BYTE, static_cast<int>(s), kTagRefresh,
+                comm_, &requests.back());
+    }
+    at += recv_counts_[s] * record_bytes;
+  }
+  at = 0;
+  for (std::size_t s = 0; s < send_lists_.size(); ++s) {
+    if (!send_lists_[s].empty()) {
+      requests.emplace_back();
+      MPI_Isend(sent + at, message_size(send_lists_[s].size() * record_bytes), MPI_BYTE, static_cast<int>(s),
+                kTagRefresh, comm_, &requests.back());
+    }
+    at += send_lists_[s].size() * record_bytes;
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  ++stats_.halo_refreshes;
+}
+
+void MpiDomain::gather_state(const StateRecord& local, StateRecord& gathered) {
   StateRecord mine = local;
   mine.set_integer("domain_axis", slabs_.axis);
   mine.set_array("domain_cuts", slabs_.cuts);
@@ -414,7 +476,7 @@ void MpiCpuDomain::gather_state(const StateRecord& local, StateRecord& gathered)
   gathered.set_integer("ranks", size_);
 }
 
-StateRecord MpiCpuDomain::scatter_state(const StateRecord& gathered) {
+StateRecord MpiDomain::scatter_state(const StateRecord& gathered) {
   const std::int64_t ranks = gathered.integer("ranks");
   if (ranks != size_)
     throw std::runtime_error("cannot restore the engine state from " + gathered.source + ": it was saved by " +
@@ -467,7 +529,7 @@ StateRecord MpiCpuDomain::scatter_state(const StateRecord& gathered) {
   return r;
 }
 
-InstabilityReport MpiCpuDomain::agree_on_instability(const InstabilityReport& local) {
+InstabilityReport MpiDomain::agree_on_instability(const InstabilityReport& local) {
   // Bodies are the same on every rank: a body report is everyone's. Else the worst problem
   // and, among equals, the lowest generation id, wherever it is.
   std::int64_t mine[3] = {local.body >= 0 ? -1 : (local.subject.empty() ? 99 : local.problem_order),
@@ -508,11 +570,27 @@ DistributedCpuEngine make_distributed_cpu_engine(const Scene& scene, const Parti
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   const SlabDecomposition d =
-      slabs != nullptr ? *slabs : MpiCpuDomain::initial(all, longest_horizontal_axis(scene), size);
+      slabs != nullptr ? *slabs : MpiDomain::initial(all, longest_horizontal_axis(scene), size);
   DistributedCpuEngine out;
-  out.domain = std::make_unique<MpiCpuDomain>(comm, d, options);
+  out.domain = std::make_unique<MpiDomain>(comm, d, options);
   engine_options.domain = out.domain.get();
-  out.engine = std::make_unique<reference::CpuEngine>(scene, MpiCpuDomain::take_slab(all, d, rank), engine_options);
+  out.engine = std::make_unique<reference::CpuEngine>(scene, MpiDomain::take_slab(all, d, rank), engine_options);
+  return out;
+}
+
+DistributedGpuEngine make_distributed_gpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
+                                                 solver::GpuEngineOptions engine_options, DecompositionOptions options,
+                                                 const SlabDecomposition* slabs) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const SlabDecomposition d =
+      slabs != nullptr ? *slabs : MpiDomain::initial(all, longest_horizontal_axis(scene), size);
+  DistributedGpuEngine out;
+  out.domain = std::make_unique<MpiDomain>(comm, d, options);
+  engine_options.domain = out.domain.get();
+  engine_options.whole_run = &all;
+  out.engine = solver::make_gpu_engine(scene, MpiDomain::take_slab(all, d, rank), engine_options);
   return out;
 }
 

@@ -1,0 +1,205 @@
+// The GPU engine's checkpoints (save_state, restore_state) and the watchdog's report.
+#include "gpu_engine_t.cuh"
+
+namespace sph::solver::detail {
+
+template <class Real>
+void GpuEngineT<Real>::report_unstable() {
+  ParticleSet host;
+  copy_particles(host);  // the owned particles only, when decomposed
+  if (!decomposed()) report_instability(host, bodies_, scene_, step_, time_);
+  throw SimulationUnstable(options_.domain->agree_on_instability(find_instability(host, bodies_, scene_, step_, time_)));
+}
+
+// The engine part of the state (EngineState::data), in the device's storage order and number
+// type: the seven packed 4-vectors (position high words and mass, velocity and density, stress
+// and R, acceleration and accumulated plastic strain, position low words and pass A's density),
+// tags, ids, the cell key of each particle from the last sort with the grid's dims, search radius
+// and cell size (restored as they were, the cell table is rebuilt from the keys: the candidates of
+// every particle and their order are those of the saving engine), the displacement bound since the
+// last sort (the next sort comes at the same step), and the maxima and powers of the last pass B.
+// R, pass A's density and the sort's order and scratch buffers are recomputed before being read.
+//
+// A subdomain of a decomposed run saves its owned particles only (no ghosts, no cell keys) and
+// the same scalars; the domain gathers every subdomain's part into one record. Restored, the
+// subdomain re-sorts at its first step, which redistributes the particles and rebuilds the
+// ghosts: the continued run is the same physics but not bit-identical to the uninterrupted one
+// (its sorts, hence its neighbour order and float32 sums, come at other steps).
+template <class Real>
+void GpuEngineT<Real>::save_state(EngineState& out) {
+  static_assert(sizeof(Real4<Real>) == 4 * sizeof(Real), "packed 4-vectors");
+  out = EngineState{};
+  out.engine = name();
+  out.precision = precision();
+  out.particle_count = particle_count();
+  out.step = step_;
+  out.time_s = time_;
+  out.dt_s = dt_;
+  out.settling = settling_;
+  for (const HostRigidBody& b : bodies_) out.bodies.push_back(body_state(b));
+  out.accumulated = accumulated_;
+  out.wall_force = wall_force_;
+  out.wall_impulse = wall_impulse_;
+  out.gravity_impulse = gravity_impulse_;
+  StateRecord local;
+  StateRecord& r = decomposed() ? local : out.data;
+  save_particles(r);
+  r.set_real("search_radius_m", search_radius_);
+  r.set_real("cell_size_m", cell_size_);
+  r.set_real("displacement_bound_m", displacement_bound_);
+  r.set_real("max_speed_m_s", max_speed_);
+  r.set_real("max_accel_m_s2", max_accel_);
+  r.set_real("viscous_power_w", viscous_power_);
+  r.set_real("artificial_stress_power_w", as_power_);
+  r.set_real("soil_mass_kg", soil_mass_);
+  r.set_integer("first_body_id", first_body_id_);
+  r.set_integer("sorts", phases_.sorts);
+  r.set_real("option_skin_ratio", options_.skin_ratio);
+  r.set_integer("option_cells_per_search_radius", options_.cells_per_search_radius);
+  r.set_integer("option_sort_by_octant", options_.sort_by_octant ? 1 : 0);
+  r.set_integer("option_strain_rate_loop", static_cast<int>(options_.strain_rate_loop));
+  r.set_integer("option_force_loop", static_cast<int>(options_.force_loop));
+  r.set_integer("option_track_wall_reaction", options_.track_wall_reaction ? 1 : 0);
+  if (decomposed()) options_.domain->gather_state(local, out.data);
+}
+
+template <class Real>
+void GpuEngineT<Real>::save_particles(StateRecord& r) {
+  std::vector<std::uint32_t> tags(n_);
+  tag_.download(tags.data(), n_);
+  if (!decomposed()) {
+    std::vector<Real4<Real>> h(n_);
+    for (auto [name, buffer] : fields4()) {
+      buffer->download(h.data(), n_);
+      r.set_array(name, reinterpret_cast<const Real*>(h.data()), n_, 4);
+    }
+    r.set_array("tag", tags);
+    std::vector<std::uint32_t> u(n_);
+    keys_[sorted_key_buffer_].download(u.data(), n_);
+    r.set_array("cell_key", u);
+    std::vector<std::int32_t> ids(n_);
+    id_.download(ids.data(), n_);
+    r.set_array("id", ids);
+    for (int a = 0; a < 3; ++a) r.set_integer(std::string("cell_dims_") + "xyz"[a], dims_[a]);
+    return;
+  }
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (!tag_is_ghost(tags[i])) at.push_back(i);
+  std::vector<Real4<Real>> h(n_), owned(at.size());
+  for (auto [name, buffer] : fields4()) {
+    buffer->download(h.data(), n_);
+    for (std::size_t k = 0; k < at.size(); ++k) owned[k] = h[at[k]];
+    r.set_array(name, reinterpret_cast<const Real*>(owned.data()), at.size(), 4);
+  }
+  std::vector<std::uint32_t> owned_tags(at.size());
+  for (std::size_t k = 0; k < at.size(); ++k) owned_tags[k] = tags[at[k]];
+  r.set_array("tag", owned_tags);
+  std::vector<std::int32_t> ids(n_), owned_ids(at.size());
+  id_.download(ids.data(), n_);
+  for (std::size_t k = 0; k < at.size(); ++k) owned_ids[k] = ids[at[k]];
+  r.set_array("id", owned_ids);
+  r.set_integer("owned_count", static_cast<std::int64_t>(at.size()));
+}
+
+template <class Real>
+void GpuEngineT<Real>::restore_state(const EngineState& s) {
+  require_compatible(s, name(), precision(), particle_count(), bodies_.size());
+  const bool saved_decomposed = s.data.integers.count("ranks") > 0;
+  if (saved_decomposed && !decomposed())
+    throw std::runtime_error("cannot restore the engine state from " + s.data.source + ": it was saved by " +
+                             std::to_string(s.data.integer("ranks")) + " MPI ranks (sph-mpi); continue it with mpirun -np " +
+                             std::to_string(s.data.integer("ranks")) + " sph-mpi run --restart");
+  if (!saved_decomposed && decomposed())
+    throw std::runtime_error("cannot restore the engine state from " + s.data.source +
+                             ": it was saved by one process; continue it with sph run --restart");
+  // A subdomain's part of the gathered record (the domain takes its own state from it).
+  const StateRecord local = decomposed() ? options_.domain->scatter_state(s.data) : StateRecord{};
+  const StateRecord& r = decomposed() ? local : s.data;
+  const std::size_t n = decomposed() ? static_cast<std::size_t>(r.integer("owned_count")) : n_;
+  if (r.real("option_skin_ratio") != options_.skin_ratio ||
+      r.integer("option_cells_per_search_radius") != options_.cells_per_search_radius ||
+      r.integer("option_sort_by_octant") != (options_.sort_by_octant ? 1 : 0) ||
+      r.integer("option_strain_rate_loop") != static_cast<int>(options_.strain_rate_loop) ||
+      r.integer("option_force_loop") != static_cast<int>(options_.force_loop) ||
+      r.integer("option_track_wall_reaction") != (options_.track_wall_reaction ? 1 : 0))
+    throw std::runtime_error("cannot restore the engine state from " + r.source +
+                             ": it was saved with other GPU engine options (cells, sort, loops or wall reactions)");
+  if (r.integer("first_body_id") != static_cast<std::int64_t>(first_body_id_))
+    throw std::runtime_error("cannot restore the engine state from " + r.source +
+                             ": its body particles were generated differently");
+  // Everything is read and checked on the host before the device is touched.
+  std::vector<std::vector<Real4<Real>>> h;
+  for (auto [name, buffer] : fields4()) {
+    (void)buffer;
+    h.emplace_back(n);
+    r.get_array(name, reinterpret_cast<Real*>(h.back().data()), n, 4);
+  }
+  std::vector<std::uint32_t> tags = r.array<std::uint32_t>("tag", n);
+  const std::vector<std::int32_t> ids = r.array<std::int32_t>("id", n);
+  std::vector<std::uint32_t> keys;
+  int dims[3] = {1, 1, 1};
+  std::size_t cells = 1;
+  if (!decomposed()) {
+    keys = r.array<std::uint32_t>("cell_key", n);
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t d = r.integer(std::string("cell_dims_") + "xyz"[a]);
+      if (d < 1 || d > 0x7FFFFFF0) throw std::runtime_error(r.source + ": cell_dims out of range");
+      dims[a] = static_cast<int>(d);
+      cells *= static_cast<std::size_t>(d);
+    }
+    if (cells > (0x7FFFFFF0u >> octant_bits())) throw std::runtime_error(r.source + ": too many cells");
+    for (std::uint32_t k : keys)
+      if ((k >> octant_bits()) >= cells) throw std::runtime_error(r.source + ": a cell key lies outside the grid");
+  } else {
+    for (std::uint32_t& t : tags) t = with_ghost_flag(t, false);
+    ensure_capacity(n);
+    n_ = owned_ = n;
+  }
+
+  std::size_t k = 0;
+  for (auto [name, buffer] : fields4()) {
+    (void)name;
+    buffer->upload(h[k++]);
+  }
+  tag_.upload(tags);
+  id_.upload(ids);
+  if (!decomposed()) {
+    keys_[0].upload(keys);
+    sorted_key_buffer_ = 0;
+    for (int a = 0; a < 3; ++a) dims_[a] = dims[a];
+    if (cell_begin_.size() < cells + 1) cell_begin_.allocate(cells + 1, "cell table");
+    cell_begin_kernel<<<blocks_for(n_ + 1, 256), 256>>>(keys_[0].get(), static_cast<std::uint32_t>(n_),
+                                                        static_cast<std::uint32_t>(cells), octant_bits(),
+                                                        cell_begin_.get());
+    SPH_CUDA_CHECK_LAUNCH("cell_begin_kernel (restore)");
+  }
+  search_radius_ = r.real("search_radius_m");
+  cell_size_ = r.real("cell_size_m");
+  displacement_bound_ = r.real("displacement_bound_m");
+  max_speed_ = r.real("max_speed_m_s");
+  max_accel_ = r.real("max_accel_m_s2");
+  viscous_power_ = r.real("viscous_power_w");
+  as_power_ = r.real("artificial_stress_power_w");
+  soil_mass_ = r.real("soil_mass_kg");
+  phases_ = {};
+  phases_.sorts = r.integer("sorts");
+  for (std::size_t b = 0; b < bodies_.size(); ++b) restore_body_state(bodies_[b], s.bodies[b]);
+  step_ = s.step;
+  time_ = s.time_s;
+  dt_ = s.dt_s;
+  settling_ = s.settling;
+  accumulated_ = s.accumulated;
+  wall_force_ = s.wall_force;
+  wall_impulse_ = s.wall_impulse;
+  gravity_impulse_ = s.gravity_impulse;
+  upload_poses();
+  // A subdomain has no ghosts and no cell table yet: its first step sorts (and redistributes).
+  if (decomposed()) displacement_bound_ = 1e300;
+}
+
+
+template class GpuEngineT<float>;
+template class GpuEngineT<double>;
+
+}  // namespace sph::solver::detail
