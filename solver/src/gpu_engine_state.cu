@@ -28,19 +28,10 @@ void GpuEngineT<Real>::report_unstable() {
 template <class Real>
 void GpuEngineT<Real>::save_state(EngineState& out) {
   static_assert(sizeof(Real4<Real>) == 4 * sizeof(Real), "packed 4-vectors");
-  out = EngineState{};
-  out.engine = name();
-  out.precision = precision();
-  out.particle_count = particle_count();
-  out.step = step_;
-  out.time_s = time_;
-  out.dt_s = dt_;
-  out.settling = settling_;
-  for (const HostRigidBody& b : bodies_) out.bodies.push_back(body_state(b));
-  out.accumulated = accumulated_;
-  out.wall_force = wall_force_;
-  out.wall_impulse = wall_impulse_;
-  out.gravity_impulse = gravity_impulse_;
+  std::vector<BodyState> bodies;
+  for (const HostRigidBody& b : bodies_) bodies.push_back(body_state(b));
+  out = common_state(*this, dt_, settling_, std::move(bodies), accumulated_, wall_force_, wall_impulse_,
+                     gravity_impulse_);
   StateRecord local;
   StateRecord& r = decomposed() ? local : out.data;
   save_particles(r);
