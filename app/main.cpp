@@ -7,14 +7,9 @@
 // refused restart), nothing run; 3 --engine gpu without a usable GPU; 4 interrupted by SIGINT or
 // SIGTERM after writing a checkpoint (INTERRUPTED: continue with --restart); 5 the watchdog
 // stopped an unstable run (FAILED, the last checkpoint is the last good state).
-#include <signal.h>
-#include <unistd.h>
 
-#include <csignal>
 #include <cstring>
 #include <cstdio>
-#include <ctime>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -26,55 +21,26 @@
 #include "sph/io/run_directory.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
+#include "sph/run/command_line.hpp"
 #include "sph/run/run_driver.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/solver/gpu_engine.hpp"
 
 namespace {
 
-/// MemAvailable from /proc/meminfo (bytes); 0 if unknown.
-double available_memory_bytes() {
-  std::ifstream f("/proc/meminfo");
-  std::string key;
-  double value = 0;
-  std::string unit;
-  while (f >> key >> value >> unit)
-    if (key == "MemAvailable:") return value * 1024.0;
-  return 0;
-}
-
-std::string default_output_directory(const std::string& scene_name) {
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-  return "runs/" + scene_name + "-" + stamp;
-}
-
-constexpr int kExitFailed = 1, kExitBadInput = 2, kExitNoGpu = 3, kExitInterrupted = 4, kExitUnstable = 5;
-
-void on_signal(int signal) {
-  sph::request_stop(signal);
-  // write(2) is async-signal-safe; the handler is reset (SA_RESETHAND), so a second signal
-  // stops the process at once (the run then continues from its last checkpoint).
-  static const char text[] =
-      "\nsph: stop requested: finishing the step, writing a checkpoint (send the signal again to stop at once)\n";
-  (void)!::write(STDERR_FILENO, text, sizeof text - 1);
-}
-
-void install_signal_handlers() {
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
+using sph::available_memory_bytes;
+using sph::default_output_directory;
+constexpr int kExitFailed = sph::exit_status::failed, kExitBadInput = sph::exit_status::bad_input,
+              kExitNoGpu = sph::exit_status::no_gpu, kExitInterrupted = sph::exit_status::interrupted,
+              kExitUnstable = sph::exit_status::unstable;
 
 /// Builds the engine, runs or continues the simulation, reports; the exit status.
 int run_and_report(const sph::Scene& scene, bool use_gpu, sph::solver::GpuPrecision precision, int threads,
                    bool quiet, const std::string& note, const std::string& output, sph::io::RunDirectory& directory,
                    const sph::io::Checkpoint* resume) {
-  install_signal_handlers();
+  // A second signal stops the process at once (the run then continues from its last checkpoint).
+  sph::install_stop_signal_handlers(
+      "\nsph: stop requested: finishing the step, writing a checkpoint (send the signal again to stop at once)\n");
   try {
     const sph::ParticleCounts counts = sph::count_particles(scene);
     std::fprintf(stderr, "sph: %zu particles (%zu soil, %zu wall, %zu body)\n", counts.total(), counts.soil,

@@ -10,12 +10,8 @@
 // (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input or a refused restart
 // (nothing run); 4 interrupted after a checkpoint (resumable); 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
 // it was if another) and every rank exits without waiting for another.
-#include <unistd.h>
 
-#include <csignal>
 #include <cstdio>
-#include <ctime>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <thread>
@@ -32,34 +28,16 @@
 #include "sph/reference/cpu_engine.hpp"
 #include "sph/run/run_driver.hpp"
 #include "sph/run/watchdog.hpp"
+#include "sph/run/command_line.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/solver/gpu_engine.hpp"
 
 namespace {
 
-constexpr int kExitFailed = 1, kExitBadInput = 2, kExitInterrupted = 4, kExitUnstable = 5;
-
-double available_memory_bytes() {
-  std::ifstream f("/proc/meminfo");
-  std::string key, unit;
-  double value = 0;
-  while (f >> key >> value >> unit)
-    if (key == "MemAvailable:") return value * 1024.0;
-  return 0;
-}
-
-std::string default_output_directory(const std::string& scene_name) {
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-  return "runs/" + scene_name + "-" + stamp;
-}
-
-void on_signal(int signal) {
-  sph::request_stop(signal);
-  static const char text[] = "\nsph-mpi: stop requested: the ranks finish the step and write a checkpoint\n";
-  (void)!::write(STDERR_FILENO, text, sizeof text - 1);
-}
+using sph::available_memory_bytes;
+using sph::default_output_directory;
+constexpr int kExitFailed = sph::exit_status::failed, kExitBadInput = sph::exit_status::bad_input,
+              kExitInterrupted = sph::exit_status::interrupted, kExitUnstable = sph::exit_status::unstable;
 
 /// Every rank's (status, message) → the same status on every rank (the worst), and rank 0
 /// prints the message of the lowest rank that has one. Returns the status.
@@ -134,12 +112,7 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
                  "sph-mpi: %s: %s\n",
                  scene.name.c_str(), scene.source_path.c_str(), counts.total(), counts.soil, counts.wall, counts.body,
                  note.c_str(), resume ? "continuing" : "output", dir_path.c_str());
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  sph::install_stop_signal_handlers("\nsph-mpi: stop requested: the ranks finish the step and write a checkpoint\n");
 
   std::unique_ptr<sph::distributed::MpiDomain> domain;
   std::unique_ptr<sph::Engine> engine;

@@ -1,0 +1,29 @@
+#pragma once
+// What the two programs (app/main.cpp: sph; distributed/app/sph_mpi_main.cpp: sph-mpi) share
+// around a run: their exit statuses (docs/OUTPUTS.md), the default output directory, the host's
+// available memory, and the SIGINT/SIGTERM handler that asks the run driver to stop.
+#include <string>
+
+namespace sph {
+
+/// Exit statuses of `sph run` and `sph-mpi run` (docs/OUTPUTS.md).
+namespace exit_status {
+constexpr int failed = 1;       ///< the run failed (partial outputs marked incomplete)
+constexpr int bad_input = 2;    ///< bad input or a refused restart: nothing run
+constexpr int no_gpu = 3;       ///< `--engine gpu` without a usable GPU (sph)
+constexpr int interrupted = 4;  ///< stopped by SIGINT/SIGTERM after a checkpoint (resumable)
+constexpr int unstable = 5;     ///< stopped by the watchdog
+}  // namespace exit_status
+
+/// MemAvailable from /proc/meminfo (bytes); 0 if unknown.
+double available_memory_bytes();
+
+/// runs/<scene name>-<local time YYYYmmdd-HHMMSS>.
+std::string default_output_directory(const std::string& scene_name);
+
+/// SIGINT and SIGTERM call request_stop (run_driver.hpp) and write `message` to stderr (it
+/// must outlive the program: a string literal); the handler resets itself, so a second signal
+/// ends the process at once (the run then continues from its last checkpoint).
+void install_stop_signal_handlers(const char* message);
+
+}  // namespace sph
