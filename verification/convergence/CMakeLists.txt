@@ -10,16 +10,10 @@ if(NOT SPH_BUILD_TESTS)
 endif()
 set(SPH_CONVERGENCE_PYTHON "/usr/bin/python3" CACHE FILEPATH
     "Python 3 with numpy and matplotlib for verification/convergence")
-if(NOT EXISTS "${SPH_CONVERGENCE_PYTHON}")
-  message(STATUS "verification/convergence: no tests: no Python at ${SPH_CONVERGENCE_PYTHON} "
-                 "(set SPH_CONVERGENCE_PYTHON)")
-  return()
-endif()
-execute_process(COMMAND "${SPH_CONVERGENCE_PYTHON}" -c "import numpy, matplotlib"
-                RESULT_VARIABLE _sph_convergence_import_rc OUTPUT_QUIET ERROR_QUIET)
-if(NOT _sph_convergence_import_rc EQUAL 0)
-  message(STATUS "verification/convergence: no tests: ${SPH_CONVERGENCE_PYTHON} cannot import "
-                 "numpy and matplotlib (Debian: python3-numpy python3-matplotlib)")
+include(${PROJECT_SOURCE_DIR}/cmake/SphPythonChecks.cmake)
+sph_python_has_modules(_sph_convergence_python_ok WHO verification/convergence
+                       PYTHON_VARIABLE SPH_CONVERGENCE_PYTHON MODULES numpy matplotlib)
+if(NOT _sph_convergence_python_ok)
   return()
 endif()
 

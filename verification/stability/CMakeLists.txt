@@ -15,17 +15,10 @@ if(NOT SPH_BUILD_TESTS)
 endif()
 set(SPH_STABILITY_PYTHON "/usr/bin/python3" CACHE FILEPATH
     "Python 3 with numpy, h5py, PyYAML and matplotlib for verification/stability")
-if(NOT EXISTS "${SPH_STABILITY_PYTHON}")
-  message(STATUS "verification/stability: no tests: no Python at ${SPH_STABILITY_PYTHON} "
-                 "(set SPH_STABILITY_PYTHON)")
-  return()
-endif()
-execute_process(COMMAND "${SPH_STABILITY_PYTHON}" -c "import numpy, h5py, yaml, matplotlib"
-                RESULT_VARIABLE _sph_stability_import_rc OUTPUT_QUIET ERROR_QUIET)
-if(NOT _sph_stability_import_rc EQUAL 0)
-  message(STATUS "verification/stability: no tests: ${SPH_STABILITY_PYTHON} cannot import "
-                 "numpy, h5py, yaml and matplotlib (Debian: python3-numpy python3-h5py "
-                 "python3-yaml python3-matplotlib)")
+include(${PROJECT_SOURCE_DIR}/cmake/SphPythonChecks.cmake)
+sph_python_has_modules(_sph_stability_python_ok WHO verification/stability
+                       PYTHON_VARIABLE SPH_STABILITY_PYTHON MODULES numpy h5py yaml matplotlib)
+if(NOT _sph_stability_python_ok)
   return()
 endif()
 
