@@ -9,7 +9,11 @@ the cheapest run that meets a tolerance. The same as `converge.py pareto|cheapes
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+# verification/python: sph_runs, the running of sph that this tool shares with
+# verification/stability
+sys.path.insert(1, os.path.join(os.path.dirname(HERE), "python"))
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 from sph_convergence.cli import main  # noqa: E402

@@ -5,7 +5,11 @@ verification/stability/README.md; `stability.py --help`."""
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+# verification/python: sph_runs, the running of sph that this tool shares with
+# verification/convergence
+sys.path.insert(1, os.path.join(os.path.dirname(HERE), "python"))
 
 from sph_stability.cli import main  # noqa: E402
 

@@ -8,6 +8,8 @@ import argparse
 import os
 import sys
 
+import sph_runs
+
 from . import pareto as paretomod
 from . import plan as planmod
 from . import plots, report, results, runner, studyfile
@@ -118,8 +120,8 @@ def cmd_plan(study, plan, args):
 
 def cmd_run(study, plan, args, log=print):
     try:
-        sph = runner.find_sph(args.sph, study.root)
-    except runner.RunnerError as err:
+        sph = sph_runs.find_sph(args.sph, study.root)
+    except sph_runs.RunnerError as err:
         print(f"converge.py: {err}", file=sys.stderr)
         return 2
     log(f"study {study.name}: {len(plan.runs)} run(s), sph = {sph}")
@@ -127,7 +129,7 @@ def cmd_run(study, plan, args, log=print):
         for label, run in plan.runs.items():
             if os.path.isdir(run.run_dir):
                 log(f"  --fresh: removing {run.run_dir}")
-                runner.remove_run_directory(run.run_dir)
+                sph_runs.remove_run_directory(run.run_dir)
     states, problems = runner.execute(plan, sph, threads=args.threads, retry=args.retry,
                                       rerun_stale=args.rerun_stale, dry_run=args.dry_run,
                                       log=log, only=_only(plan, args.ladder))

@@ -6,9 +6,10 @@ results.csv) next to the derived numbers.
 """
 
 import csv
-import json
 import math
 import os
+
+import sph_runs
 
 from . import plan as planmod
 from . import richardson, runner, studyfile, yamlio
@@ -18,11 +19,6 @@ END_OF_RUN_FRACTION = 0.98
 _TIME_OF = {"peak_axial_force_n": "peak_axial_force_time_s",
             "max_penetration_depth_m": "max_penetration_depth_time_s",
             "max_displacement_from_start_m": "max_penetration_depth_time_s"}
-
-
-def read_summary(run_dir):
-    with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
-        return json.load(f)
 
 
 def collect_run(run, study, state=None):
@@ -37,7 +33,7 @@ def collect_run(run, study, state=None):
            "settings": run.settings, "quantities": {}, "warnings": []}
     if state != runner.COMPLETE:
         return row
-    s = read_summary(run.run_dir)
+    s = sph_runs.read_summary(run.run_dir)
     bodies = s.get("bodies") or []
     body = None
     if study.body is not None:

@@ -21,42 +21,15 @@ success; a failed run writes FAILED and renames its files *.incomplete):
 import glob
 import json
 import os
-import shutil
-import signal
-import subprocess
 import sys
-import time
+
+import sph_runs
 
 from . import plan as planmod
 from . import yamlio
 
 MISSING, EMPTY, FAILED, RUNNING, INCOMPLETE, STALE, COMPLETE, INTERRUPTED = (
     "missing", "empty", "failed", "running", "incomplete", "stale", "complete", "interrupted")
-RUN_MARKERS = ("scene.resolved.yaml", "RUNNING", "FAILED", "INTERRUPTED", "summary.json",
-               "timeseries.csv", "timeseries.csv.incomplete")
-
-
-class RunnerError(RuntimeError):
-    pass
-
-
-def find_sph(explicit, root):
-    """The sph executable: --sph, $SPH_EXECUTABLE, <root>/build/app/sph, or sph on PATH."""
-    candidates = []
-    if explicit:
-        candidates.append(explicit)
-    elif os.environ.get("SPH_EXECUTABLE"):
-        candidates.append(os.environ["SPH_EXECUTABLE"])
-    else:
-        candidates.append(os.path.join(root, "build", "app", "sph"))
-        on_path = shutil.which("sph")
-        if on_path:
-            candidates.append(on_path)
-    for c in candidates:
-        if os.path.isfile(c) and os.access(c, os.X_OK):
-            return os.path.abspath(c)
-    raise RunnerError("no sph executable: looked for " + ", ".join(candidates) +
-                      " (build it, or pass --sph PATH or set SPH_EXECUTABLE)")
 
 
 def _expected_matches(run, resolved):
@@ -118,14 +91,12 @@ def run_state(run, scene_text=None):
         glob.glob(os.path.join(d, "snapshots", "*.incomplete"))
     if inc:
         return INCOMPLETE, f"{len(inc)} *.incomplete file(s)"
-    summary = os.path.join(d, "summary.json")
-    if not os.path.isfile(summary):
-        return INCOMPLETE, "no summary.json"
     try:
-        with open(summary, encoding="utf-8") as f:
-            doc = json.load(f)
+        doc = sph_runs.read_summary(d)
     except (OSError, json.JSONDecodeError) as err:
         return INCOMPLETE, f"summary.json unreadable ({err})"
+    if doc is None:
+        return INCOMPLETE, "no summary.json"
     got_name = (doc.get("scene") or {}).get("name") if isinstance(doc, dict) else None
     if got_name != run.scene_doc.get("name"):
         return STALE, (f"summary.json is of scene '{got_name}', the study asks for "
@@ -150,20 +121,6 @@ def run_state(run, scene_text=None):
     return COMPLETE, "summary.json present"
 
 
-def is_run_directory(d):
-    return any(os.path.exists(os.path.join(d, m)) for m in RUN_MARKERS)
-
-
-def remove_run_directory(d):
-    """Removes a run directory written by sph run; refuses anything else."""
-    if not os.path.isdir(d):
-        return
-    if os.listdir(d) and not is_run_directory(d):
-        raise RunnerError(f"{d}: not removed: it holds none of {', '.join(RUN_MARKERS)}, so it "
-                          "is not a run directory")
-    shutil.rmtree(d)
-
-
 def write_scenes(plan, only=None):
     """Writes each run's scene file (beside its run directory) unless the run is complete or
     stale (whose scene file documents what was run). Returns {label: scene text}."""
@@ -182,17 +139,6 @@ def write_scenes(plan, only=None):
     return texts
 
 
-def validate_scene(sph, scene_path):
-    """(ok, message) of `sph validate SCENE`."""
-    try:
-        p = subprocess.run([sph, "validate", scene_path], capture_output=True, text=True,
-                           timeout=300)
-    except (OSError, subprocess.TimeoutExpired) as err:
-        return False, f"sph validate failed to run: {err}"
-    msg = (p.stdout + p.stderr).strip()
-    return p.returncode == 0, msg
-
-
 def has_checkpoint(run_dir):
     return bool(glob.glob(os.path.join(run_dir, "checkpoints", "checkpoint_*.h5")))
 
@@ -208,40 +154,14 @@ def run_one(sph, run, threads=None, timeout_s=None, log=print, restart=False):
         cmd = [sph, "run", run.scene_path, "-o", run.run_dir, "--engine", run.engine, "-q"]
     if threads is not None:
         cmd += ["--threads", str(threads)]
-    log("  $ " + " ".join(cmd))
-    t0 = time.monotonic()
-    with open(run.log_path, "a" if restart else "w", encoding="utf-8") as f:
-        f.write("$ " + " ".join(cmd) + "\n")
-        f.flush()
-        p = subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT)
-        try:
-            rc = p.wait(timeout=timeout_s)
-        except subprocess.TimeoutExpired:
-            # SIGINT: sph writes a checkpoint and INTERRUPTED, so the run can be continued
-            f.write(f"\nconverge.py: timeout after {timeout_s} s: SIGINT sent\n")
-            f.flush()
-            rc = _stop(p)
-        except KeyboardInterrupt:
-            # Ctrl-C reaches sph too (same process group): let it write its checkpoint
-            _stop(p)
-            log(f"    interrupted: {run.label} stopped at a checkpoint; rerun to continue it")
-            raise
-    log(f"    finished in {time.monotonic() - t0:.1f} s, exit status {rc}")
-    return rc
-
-
-def _stop(p, grace_s=300):
-    """SIGINT to a running sph, then up to grace_s for its checkpoint, then SIGKILL."""
-    if p.poll() is None:
-        try:
-            p.send_signal(signal.SIGINT)
-        except OSError:
-            pass
     try:
-        return p.wait(timeout=grace_s)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        return p.wait()
+        done = sph_runs.run_logged(cmd, run.log_path, timeout_s=timeout_s, append=restart,
+                                   tool="converge.py", log=log)
+    except KeyboardInterrupt:
+        log(f"    interrupted: {run.label} stopped at a checkpoint; rerun to continue it")
+        raise
+    log(f"    finished in {done.wall_s:.1f} s, exit status {done.returncode}")
+    return done.returncode
 
 
 def execute(plan, sph, threads=None, retry=False, rerun_stale=False, dry_run=False,
@@ -275,7 +195,7 @@ def execute(plan, sph, threads=None, retry=False, rerun_stale=False, dry_run=Fal
         if state == STALE:
             with open(run.scene_path, "w", encoding="utf-8") as f:
                 f.write(texts[label])
-        ok, msg = validate_scene(sph, run.scene_path)
+        ok, msg = sph_runs.validate_scene(sph, run.scene_path)
         if not ok:
             invalid.append(f"{label}: sph validate {run.scene_path}:\n    " +
                            msg.replace("\n", "\n    "))
@@ -298,13 +218,13 @@ def execute(plan, sph, threads=None, retry=False, rerun_stale=False, dry_run=Fal
         if state in (INTERRUPTED, RUNNING) and has_checkpoint(run.run_dir):
             rc = run_one(sph, run, threads=nthreads, timeout_s=study.timeout_s, log=log,
                          restart=True)
-            if rc == 2 and state == RUNNING:
+            if rc == sph_runs.EXIT_BAD_INPUT and state == RUNNING:
                 problems.append(f"{label}: sph run --restart refused it (still running, or "
                                 f"see {run.log_path}); left as it is")
                 continue
         else:
             if state in (FAILED, RUNNING, INCOMPLETE, STALE, INTERRUPTED):
-                remove_run_directory(run.run_dir)
+                sph_runs.remove_run_directory(run.run_dir)
             rc = run_one(sph, run, threads=nthreads, timeout_s=study.timeout_s, log=log)
         new_state, reason = run_state(run, texts[label])
         if new_state != COMPLETE:

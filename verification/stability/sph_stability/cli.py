@@ -9,7 +9,9 @@ import argparse
 import os
 import sys
 
-from . import plots, report, runner, scenes, studies
+import sph_runs
+
+from . import plots, report, scenes, studies
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO_ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
@@ -64,8 +66,8 @@ def main(argv=None):
     args = parser().parse_args(argv)
     root = os.path.abspath(args.root)
     try:
-        sph = runner.find_sph(args.sph, root)
-    except runner.RunnerError as err:
+        sph = sph_runs.find_sph(args.sph, root)
+    except sph_runs.RunnerError as err:
         print(f"stability.py: {err}", file=sys.stderr)
         return SKIP if args.skip_if_no_sph else 2
     output_root = os.path.abspath(args.output_root or os.path.join(root, "runs", "stability"))
@@ -90,7 +92,7 @@ def main(argv=None):
                 res = studies.impact(ctx, args.scene)
             else:
                 res = studies.tension(ctx, args.scene[0] if args.scene else None)
-        except (scenes.SceneError, runner.RunnerError, OSError) as err:
+        except (scenes.SceneError, sph_runs.RunnerError, OSError) as err:
             print(f"stability.py: {cmd}: {err}", file=sys.stderr)
             return 2
         out_dir = os.path.join(output_root, cmd)

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+import sph_runs
+
 from . import bounds, metrics, runner, snapshots
 
 
@@ -51,7 +53,7 @@ def run_record(run, scene_doc, state, reason, wall):
     """The record of one run: outcome and, where the files are there, every measure."""
     rec = {"label": run.label, "run_dir": run.run_dir, "scene": run.scene_path,
            "outcome": state, "reason": reason, "wall_seconds_this_call": wall}
-    summary = snapshots.read_summary(run.run_dir) if state == runner.COMPLETE else None
+    summary = sph_runs.read_summary(run.run_dir) if state == runner.COMPLETE else None
     dp = float(scene_doc["numerics"]["particle_spacing_m"])
     hdp = float(scene_doc["numerics"].get("smoothing_length_ratio", 1.7))
     h = hdp * dp

@@ -14,43 +14,19 @@ the one asked for now is reused; anything else is removed and run again.
 """
 
 import os
-import shutil
-import signal
-import subprocess
-import time
+
+import sph_runs
 
 from . import snapshots
 
 COMPLETE, WATCHDOG, FAILED, INVALID, TIMEOUT, MISSING = (
     "complete", "watchdog", "failed", "invalid", "timeout", "missing")
-RUN_MARKERS = ("scene.resolved.yaml", "RUNNING", "FAILED", "INTERRUPTED", "summary.json",
-               "timeseries.csv", "timeseries.csv.incomplete")
-WATCHDOG_EXIT = 5
-INVALID_EXIT = 2
-
-
-class RunnerError(RuntimeError):
-    pass
-
-
-def find_sph(explicit=None, root=None):
-    """--sph PATH, $SPH_EXECUTABLE, <root>/build/app/sph, or sph on PATH."""
-    candidates = []
-    if explicit:
-        candidates.append(explicit)
-    elif os.environ.get("SPH_EXECUTABLE"):
-        candidates.append(os.environ["SPH_EXECUTABLE"])
-    else:
-        if root:
-            candidates.append(os.path.join(root, "build", "app", "sph"))
-        on_path = shutil.which("sph")
-        if on_path:
-            candidates.append(on_path)
-    for c in candidates:
-        if os.path.isfile(c) and os.access(c, os.X_OK):
-            return os.path.abspath(c)
-    raise RunnerError("no sph executable: looked for " + (", ".join(candidates) or "nothing") +
-                      " (build it, or pass --sph PATH or set SPH_EXECUTABLE)")
+# The .rc file of a run stopped by the wall-clock limit: sph's own exit status then (4,
+# interrupted) would not say that it was this tool that stopped it.
+TIMEOUT_RC = -9999
+# The wall-clock limit's SIGINT gives sph this long to write its checkpoint; a Ctrl-C waits
+# for it as long as it takes (a second Ctrl-C stops sph at once).
+TIMEOUT_GRACE_S = 120
 
 
 class Run:
@@ -79,29 +55,18 @@ def outcome(run):
     failed = snapshots.read_failed(d)
     if failed is not None:
         first = failed.splitlines()[0] if failed else ""
-        if rc == WATCHDOG_EXIT or "became unstable" in first:
+        if rc == sph_runs.EXIT_WATCHDOG or "became unstable" in first:
             return WATCHDOG, first
         return FAILED, first
     if rc == TIMEOUT_RC:
         return TIMEOUT, "stopped by the wall-clock limit"
-    if rc == INVALID_EXIT:
+    if rc == sph_runs.EXIT_BAD_INPUT:
         return INVALID, "sph refused the scene"
     if os.path.isfile(os.path.join(d, "summary.json")) and \
             not os.path.exists(os.path.join(d, "RUNNING")) and \
             not os.path.exists(os.path.join(d, "INTERRUPTED")):
         return COMPLETE, "summary.json present"
     return FAILED, f"no summary.json (exit status {rc})"
-
-
-TIMEOUT_RC = -9999
-
-
-def _remove(d):
-    if not os.path.isdir(d):
-        return
-    if os.listdir(d) and not any(os.path.exists(os.path.join(d, m)) for m in RUN_MARKERS):
-        raise RunnerError(f"{d}: not removed: it is not a run directory")
-    shutil.rmtree(d)
 
 
 def ensure(sph, run, scene_text, threads=None, timeout_s=None, fresh=False, log=print):
@@ -117,35 +82,17 @@ def ensure(sph, run, scene_text, threads=None, timeout_s=None, fresh=False, log=
         if state in (COMPLETE, WATCHDOG):
             log(f"  {run.label}: {state} (reused: {why})")
             return state, why, None
-    _remove(run.run_dir)
+    sph_runs.remove_run_directory(run.run_dir)
     os.makedirs(os.path.dirname(run.scene_path), exist_ok=True)
     with open(run.scene_path, "w", encoding="utf-8") as f:
         f.write(scene_text)
     cmd = [sph, "run", run.scene_path, "-o", run.run_dir, "--engine", "cpu", "-q"]
     if threads:
         cmd += ["--threads", str(threads)]
-    log("  $ " + " ".join(cmd))
-    t0 = time.monotonic()
-    with open(run.log_path, "w", encoding="utf-8") as f:
-        f.write("$ " + " ".join(cmd) + "\n")
-        f.flush()
-        p = subprocess.Popen(cmd, stdout=f, stderr=subprocess.STDOUT)
-        try:
-            rc = p.wait(timeout=timeout_s)
-        except subprocess.TimeoutExpired:
-            f.write(f"\nstability.py: timeout after {timeout_s} s\n")
-            p.send_signal(signal.SIGINT)
-            try:
-                p.wait(timeout=120)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-            rc = TIMEOUT_RC
-        except KeyboardInterrupt:
-            p.send_signal(signal.SIGINT)
-            p.wait()
-            raise
-    wall = time.monotonic() - t0
+    done = sph_runs.run_logged(cmd, run.log_path, timeout_s=timeout_s, tool="stability.py",
+                               grace_s=TIMEOUT_GRACE_S, interrupt_grace_s=None, log=log)
+    rc = TIMEOUT_RC if done.timed_out else done.returncode
+    wall = done.wall_s
     with open(run.rc_path, "w", encoding="utf-8") as f:
         f.write(f"{rc}\n")
     state, why = outcome(run)

@@ -6,10 +6,11 @@ e.g. a second integrator, is picked up without editing this tool)."""
 import copy
 import os
 import re
-import subprocess
 import tempfile
 
 import yaml
+
+import sph_runs
 
 _INDEX_RE = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)\[(\d+)\]$")
 
@@ -91,11 +92,7 @@ def write(path, doc, header_lines):
 
 def validate(sph, path):
     """(ok, message) of `sph validate PATH`."""
-    try:
-        p = subprocess.run([sph, "validate", path], capture_output=True, text=True, timeout=300)
-    except (OSError, subprocess.TimeoutExpired) as err:
-        return False, f"sph validate could not run: {err}"
-    return p.returncode == 0, (p.stdout + p.stderr).strip()
+    return sph_runs.validate_scene(sph, path)
 
 
 def _probe(sph, base_doc, key, value):

@@ -1,8 +1,7 @@
 """Reading a run directory's outputs (docs/OUTPUTS.md): snapshots (h5py), timeseries.csv,
-summary.json, scene.resolved.yaml, and the run's state (complete, watchdog, failed)."""
+scene.resolved.yaml and FAILED (summary.json: sph_runs.read_summary)."""
 
 import glob
-import json
 import os
 import re
 
@@ -67,14 +66,6 @@ def read_timeseries(run_dir):
     rows = [r for r in rows if len(r) == len(header)]
     data = np.array(rows, dtype=float) if rows else np.zeros((0, len(header)))
     return {h: data[:, k] for k, h in enumerate(header)}
-
-
-def read_summary(run_dir):
-    path = os.path.join(run_dir, "summary.json")
-    if not os.path.isfile(path):
-        return None
-    with open(path, encoding="utf-8") as f:
-        return json.load(f)
 
 
 def read_resolved_scene(run_dir):
