@@ -21,14 +21,14 @@ class Snapshot:
             pid = f["particle_id"][:]
             order = np.argsort(pid, kind="stable")
             self.particle_id = pid[order]
-            self.position = f["position"][:][order]
-            self.velocity = f["velocity"][:][order]
-            self.kind = f["kind"][:][order]
-            self.density = f["density"][:][order] if "density" in f else None
-            self.stress = f["stress"][:][order].reshape(-1, 3, 3) if "stress" in f else None
-            self.body_id = f["body_id"][:][order] if "body_id" in f else None
-            self.plastic_strain = (f["plastic_strain"][:][order] if "plastic_strain" in f
-                                   else None)
+            self.position = _in_id_order(f, "position", order)
+            self.velocity = _in_id_order(f, "velocity", order)
+            self.kind = _in_id_order(f, "kind", order)
+            self.density = _in_id_order(f, "density", order, optional=True)
+            stress = _in_id_order(f, "stress", order, optional=True)
+            self.stress = stress.reshape(-1, 3, 3) if stress is not None else None
+            self.body_id = _in_id_order(f, "body_id", order, optional=True)
+            self.plastic_strain = _in_id_order(f, "plastic_strain", order, optional=True)
             self.time_s = float(f.attrs["time_s"])
             self.step = int(f.attrs["step"])
         self.path = path
@@ -39,6 +39,15 @@ class Snapshot:
 
     def speed(self):
         return np.linalg.norm(self.velocity, axis=1)
+
+
+def _in_id_order(f, name, order, optional=False):
+    """Dataset `name` of an open snapshot with its rows in particle_id order, so that it lines
+    up with the other datasets; None for an optional one that is not in the file (a scene's
+    output fields can leave it out), where a missing required one raises KeyError."""
+    if optional and name not in f:
+        return None
+    return f[name][:][order]
 
 
 def snapshot_files(run_dir):
@@ -68,19 +77,22 @@ def read_timeseries(run_dir):
     return {h: data[:, k] for k, h in enumerate(header)}
 
 
-def read_resolved_scene(run_dir):
-    import yaml
-    path = os.path.join(run_dir, "scene.resolved.yaml")
+def _read_run_file(run_dir, name, read, errors="strict"):
+    """read(open file) of the file `name` of a run directory; None when the run has not
+    written it (each of these files tells something by being there or not)."""
+    path = os.path.join(run_dir, name)
     if not os.path.isfile(path):
         return None
-    with open(path, encoding="utf-8") as f:
-        return yaml.safe_load(f)
+    with open(path, encoding="utf-8", errors=errors) as f:
+        return read(f)
+
+
+def read_resolved_scene(run_dir):
+    import yaml
+    return _read_run_file(run_dir, "scene.resolved.yaml", yaml.safe_load)
 
 
 def read_failed(run_dir):
-    """The text of FAILED, or None."""
-    path = os.path.join(run_dir, "FAILED")
-    if not os.path.isfile(path):
-        return None
-    with open(path, encoding="utf-8", errors="replace") as f:
-        return f.read().strip()
+    """The text of FAILED, or None. Read whatever its bytes: it is written when things go
+    wrong."""
+    return _read_run_file(run_dir, "FAILED", lambda f: f.read().strip(), errors="replace")
