@@ -12,9 +12,11 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
 
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/io/run_directory.hpp"
@@ -75,6 +77,11 @@ void expect_bit_identical(sph::reference::CpuEngine& a, sph::reference::CpuEngin
   EXPECT_EQ(d.dt_s, e.dt_s);
 }
 
+/// Advances an engine by `steps` steps.
+void advance(sph::Engine& engine, int steps) {
+  for (int s = 0; s < steps; ++s) engine.step();
+}
+
 class TempDir : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -101,11 +108,11 @@ TEST_F(CpuRestart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
   const sph::ParticleSet initial = sph::generate_particles(scene);
   sph::reference::CpuEngine straight(scene, initial);
   straight.release_bodies();
-  for (int s = 0; s < kSteps; ++s) straight.step();
+  advance(straight, kSteps);
 
   sph::reference::CpuEngine first(scene, initial);
   first.release_bodies();
-  for (int s = 0; s < kSteps / 2; ++s) first.step();
+  advance(first, kSteps / 2);
   const std::size_t builds_at_save = first.neighbour_list_builds();
   sph::EngineState saved;
   first.save_state(saved);
@@ -113,7 +120,7 @@ TEST_F(CpuRestart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
   // In memory.
   sph::reference::CpuEngine second(scene, initial);
   second.restore_state(saved);
-  for (int s = 0; s < kSteps / 2; ++s) second.step();
+  advance(second, kSteps / 2);
   {
     SCOPED_TRACE("restored from memory");
     expect_bit_identical(straight, second);
@@ -131,7 +138,7 @@ TEST_F(CpuRestart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
   EXPECT_EQ(back.scene_yaml, c.scene_yaml);
   sph::reference::CpuEngine third(scene, initial);
   third.restore_state(back.engine);
-  for (int s = 0; s < kSteps / 2; ++s) third.step();
+  advance(third, kSteps / 2);
   SCOPED_TRACE("restored from a checkpoint file");
   expect_bit_identical(straight, third);
 }
@@ -146,15 +153,15 @@ TEST_F(CpuRestart, TheThreadCountDoesNotChangeABit) {
   one.threads = 1;
   sph::reference::CpuEngine a(scene, initial, one);
   a.release_bodies();
-  for (int s = 0; s < kSteps / 2; ++s) a.step();
+  advance(a, kSteps / 2);
   sph::EngineState saved;
   a.save_state(saved);
-  for (int s = 0; s < kSteps / 2; ++s) a.step();
+  advance(a, kSteps / 2);
   sph::reference::CpuEngineOptions three;
   three.threads = 3;  // more than the 2 cores of the build machine: uneven blocks per thread
   sph::reference::CpuEngine b(scene, initial, three);
   b.restore_state(saved);
-  for (int s = 0; s < kSteps / 2; ++s) b.step();
+  advance(b, kSteps / 2);
   omp_set_num_threads(threads);
   expect_bit_identical(a, b);
 }
@@ -196,6 +203,9 @@ TEST_F(CpuRestart, RestoreRefusesAStateOfAnotherEngineOrScene) {
 
 using Watchdog = TempDir;
 
+/// A bed without a body, small enough for a handful of steps.
+sph::Scene watchdog_scene() { return sph::test::soil_box(0.08, 0.08, 0.05, 0.008); }
+
 /// Index of the particle with generation id `id`.
 std::size_t index_of(const sph::ParticleSet& p, std::int64_t id) {
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -218,7 +228,7 @@ std::int64_t middle_soil_particle(const sph::ParticleSet& p, const sph::Scene& s
 }
 
 TEST_F(Watchdog, ABadInitialStateIsRefusedNamingTheParticle) {
-  const sph::Scene scene = sph::test::soil_box(0.08, 0.08, 0.05, 0.008);
+  const sph::Scene scene = watchdog_scene();
   sph::ParticleSet p = sph::generate_particles(scene);
   const std::int64_t id = middle_soil_particle(p, scene);
   p.vz[index_of(p, id)] = std::numeric_limits<double>::quiet_NaN();
@@ -236,11 +246,11 @@ TEST_F(Watchdog, ABadInitialStateIsRefusedNamingTheParticle) {
 TEST_F(Watchdog, ANaNVelocityStopsTheNextStepNamingTheParticle) {
   // A NaN appearing mid-run (injected into a saved state, restored): the step that meets it is
   // the one that stops, and the particle it started from is the one named.
-  const sph::Scene scene = sph::test::soil_box(0.08, 0.08, 0.05, 0.008);
+  const sph::Scene scene = watchdog_scene();
   const sph::ParticleSet p = sph::generate_particles(scene);
   const std::int64_t id = middle_soil_particle(p, scene);
   sph::reference::CpuEngine engine(scene, p);
-  for (int s = 0; s < 3; ++s) engine.step();
+  advance(engine, 3);
   sph::EngineState state;
   engine.save_state(state);
   std::vector<double> vz = state.data.array<double>("vz", p.size());
@@ -266,7 +276,7 @@ TEST_F(Watchdog, ANaNVelocityStopsTheNextStepNamingTheParticle) {
 }
 
 TEST_F(Watchdog, ANaNStressAndAnInfiniteDensityAreCaughtToo) {
-  const sph::Scene scene = sph::test::soil_box(0.08, 0.08, 0.05, 0.008);
+  const sph::Scene scene = watchdog_scene();
   for (int which = 0; which < 2; ++which) {
     SCOPED_TRACE(which == 0 ? "stress" : "density");
     const sph::ParticleSet p = sph::generate_particles(scene);
@@ -286,7 +296,7 @@ TEST_F(Watchdog, ANaNStressAndAnInfiniteDensityAreCaughtToo) {
 }
 
 TEST_F(Watchdog, ASpeedAboveTheRunawayBoundStops) {
-  sph::Scene scene = sph::test::soil_box(0.08, 0.08, 0.05, 0.008);
+  sph::Scene scene = watchdog_scene();
   scene.run.runaway_speed_m_s = 10.0;
   sph::ParticleSet p = sph::generate_particles(scene);
   const std::int64_t id = middle_soil_particle(p, scene);
@@ -369,19 +379,41 @@ sph::Scene driver_scene() {
   return s;
 }
 
+/// What each run-driver test starts from: a scene with its particle counts, its generated
+/// particles and quiet options. run() runs it in `dir` on a new CPU engine, as `sph run` does:
+/// from the start, or continued from the checkpoint `from` (`sph run --restart`), and with
+/// `stop_after` stopped after that step as a SIGINT would.
+struct DriverSetup {
+  explicit DriverSetup(sph::Scene s)
+      : scene(std::move(s)), counts(sph::count_particles(scene)), initial(sph::generate_particles(scene)) {
+    options.quiet = true;
+  }
+
+  sph::RunResult run(sph::io::RunDirectory& dir, const sph::io::Checkpoint* from = nullptr,
+                     std::optional<std::int64_t> stop_after = std::nullopt) const {
+    sph::RunOptions o = options;
+    o.resume_from = from;
+    sph::reference::CpuEngine engine(scene, initial);
+    if (!stop_after) return sph::run_simulation(scene, counts, engine, dir, o);
+    StopAfter stopping(engine, *stop_after);
+    return sph::run_simulation(scene, counts, stopping, dir, o);
+  }
+
+  const sph::Scene scene;
+  const sph::ParticleCounts counts;
+  const sph::ParticleSet initial;
+  sph::RunOptions options;
+};
+
 using DriverRestart = TempDir;
 
 TEST_F(DriverRestart, AnInterruptedRunContinuesToTheSameSeriesAndSummary) {
-  const sph::Scene scene = driver_scene();
-  const sph::ParticleCounts counts = sph::count_particles(scene);
-  const sph::ParticleSet initial = sph::generate_particles(scene);
-  sph::RunOptions options;
-  options.quiet = true;
+  const DriverSetup setup(driver_scene());
+  const sph::Scene& scene = setup.scene;
   const fs::path straight_dir = base_ / "straight";
   {
     sph::io::RunDirectory dir = sph::io::RunDirectory::create(straight_dir.string());
-    sph::reference::CpuEngine engine(scene, initial);
-    const sph::RunResult r = sph::run_simulation(scene, counts, engine, dir, options);
+    const sph::RunResult r = setup.run(dir);
     ASSERT_TRUE(r.completed) << r.message;
   }
   EXPECT_FALSE(fs::exists(straight_dir / "checkpoints")) << "a completed run keeps no checkpoint";
@@ -395,9 +427,7 @@ TEST_F(DriverRestart, AnInterruptedRunContinuesToTheSameSeriesAndSummary) {
     const fs::path run = base_ / ("stopped-" + std::to_string(stop));
     {
       sph::io::RunDirectory dir = sph::io::RunDirectory::create(run.string());
-      sph::reference::CpuEngine engine(scene, initial);
-      StopAfter stopping(engine, stop);
-      const sph::RunResult r = sph::run_simulation(scene, counts, stopping, dir, options);
+      const sph::RunResult r = setup.run(dir, nullptr, stop);
       ASSERT_EQ(r.status, sph::RunStatus::interrupted) << r.message;
       EXPECT_NE(r.message.find("interrupted by SIGINT after step " + std::to_string(stop)), std::string::npos)
           << r.message;
@@ -433,10 +463,7 @@ TEST_F(DriverRestart, AnInterruptedRunContinuesToTheSameSeriesAndSummary) {
     dir.resume();
     EXPECT_TRUE(fs::exists(run / "RUNNING"));
     EXPECT_FALSE(fs::exists(run / "INTERRUPTED"));
-    sph::reference::CpuEngine engine(scene, initial);
-    sph::RunOptions resume = options;
-    resume.resume_from = &c;
-    const sph::RunResult r = sph::run_simulation(scene, counts, engine, dir, resume);
+    const sph::RunResult r = setup.run(dir, &c);
     ASSERT_TRUE(r.completed) << r.message;
     EXPECT_EQ(read_all(run / "timeseries.csv"), read_all(straight_dir / "timeseries.csv"))
         << "the continued time series, row for row and bit for bit";
@@ -453,17 +480,11 @@ TEST_F(DriverRestart, AnInterruptedRunContinuesToTheSameSeriesAndSummary) {
 }
 
 TEST_F(DriverRestart, AContinuationThatDoesNotMatchItsFilesLeavesTheRunResumable) {
-  const sph::Scene scene = driver_scene();
-  const sph::ParticleCounts counts = sph::count_particles(scene);
-  const sph::ParticleSet initial = sph::generate_particles(scene);
-  sph::RunOptions options;
-  options.quiet = true;
+  const DriverSetup setup(driver_scene());
   const fs::path run = base_ / "run";
   {
     sph::io::RunDirectory dir = sph::io::RunDirectory::create(run.string());
-    sph::reference::CpuEngine engine(scene, initial);
-    StopAfter stopping(engine, 14);
-    ASSERT_EQ(sph::run_simulation(scene, counts, stopping, dir, options).status, sph::RunStatus::interrupted);
+    ASSERT_EQ(setup.run(dir, nullptr, 14).status, sph::RunStatus::interrupted);
   }
   sph::clear_stop_request();
   const std::string csv = read_all(run / "timeseries.csv");
@@ -473,13 +494,10 @@ TEST_F(DriverRestart, AContinuationThatDoesNotMatchItsFilesLeavesTheRunResumable
   }
   const std::string cut_csv = read_all(run / "timeseries.csv");
   const sph::io::Checkpoint c = sph::io::read_checkpoint(sph::io::list_checkpoints(run.string()).back());
-  sph::RunOptions resume = options;
-  resume.resume_from = &c;
   {
     sph::io::RunDirectory dir = sph::io::RunDirectory::open_unfinished(run.string());
     dir.resume();
-    sph::reference::CpuEngine engine(scene, initial);
-    const sph::RunResult r = sph::run_simulation(scene, counts, engine, dir, resume);
+    const sph::RunResult r = setup.run(dir, &c);
     EXPECT_EQ(r.status, sph::RunStatus::failed);
     EXPECT_NE(r.message.find("the checkpoint expects"), std::string::npos) << r.message;
     EXPECT_TRUE(dir.interrupted());
@@ -493,20 +511,16 @@ TEST_F(DriverRestart, AContinuationThatDoesNotMatchItsFilesLeavesTheRunResumable
   }
   sph::io::RunDirectory dir = sph::io::RunDirectory::open_unfinished(run.string());
   dir.resume();
-  sph::reference::CpuEngine engine(scene, initial);
-  EXPECT_TRUE(sph::run_simulation(scene, counts, engine, dir, resume).completed);
+  EXPECT_TRUE(setup.run(dir, &c).completed);
 }
 
 TEST_F(DriverRestart, AWatchdogStopMarksTheRunFailedAndNamesTheLastGoodCheckpoint) {
   sph::Scene scene = driver_scene();
   scene.initial_state.settling_duration_s = 0;
   scene.run.runaway_speed_m_s = 4.1;  // the pad starts at 4.0 m/s and pushes soil faster than that
-  const sph::ParticleCounts counts = sph::count_particles(scene);
+  const DriverSetup setup(std::move(scene));
   sph::io::RunDirectory dir = sph::io::RunDirectory::create((base_ / "run").string());
-  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene));
-  sph::RunOptions options;
-  options.quiet = true;
-  const sph::RunResult r = sph::run_simulation(scene, counts, engine, dir, options);
+  const sph::RunResult r = setup.run(dir);
   ASSERT_EQ(r.status, sph::RunStatus::unstable) << r.message;
   EXPECT_NE(r.message.find("unstable at step "), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("particle "), std::string::npos) << r.message;
