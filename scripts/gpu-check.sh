@@ -18,9 +18,9 @@ commit=${SPH_COMMIT:-$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown
 echo "$commit" > "$OUT/commit.txt"
 log "GPU: $(tail -1 "$OUT/gpu.txt"); commit $(cat "$OUT/commit.txt")"
 t0=$(date +%s)
-cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 \
-  -DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc -DSPH_GIT_COMMIT_OVERRIDE="$commit" -DSPH_BUILD_VALIDATION=OFF > "$OUT/configure.log" 2>&1 || { log "configure FAILED"; tail -30 "$OUT/configure.log"; exit 1; }
-cmake --build build-gpu -j "$(nproc)" > "$OUT/build.log" 2>&1 || { log "build FAILED"; grep -E "error" "$OUT/build.log" | head -30; exit 1; }
+source scripts/gpu-build.sh
+sph_gpu_configure build-gpu "$commit" "$OUT/configure.log" || { log "configure FAILED"; tail -30 "$OUT/configure.log"; exit 1; }
+sph_gpu_build build-gpu "$OUT/build.log" || { log "build FAILED"; grep -E "error" "$OUT/build.log" | head -30; exit 1; }
 log "build: $(( $(date +%s) - t0 )) s"
 awk "/Compiling entry function/ {f=\$4} /spill stores/ {sp=\$0} /Used [0-9]+ registers/ {print f, \$0, sp}" "$OUT/build.log" \
   | grep -E "velocity_gradient|momentum" | sed -E "s/ptxas info *: //; s/'_ZN3sph6solver[0-9]*//; s/ParticleView.*sm_90'//" > "$OUT/ptxas.txt"

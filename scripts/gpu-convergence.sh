@@ -21,12 +21,11 @@ shift
 py=${PYTHON:-python3}
 commit=${SPH_COMMIT:-$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)}
 t0=$(date +%s)
+source scripts/gpu-build.sh
 if [[ ! -f build-gpu/CMakeCache.txt ]]; then
-  cmake -S . -B build-gpu -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 \
-    -DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc -DSPH_GIT_COMMIT_OVERRIDE="$commit" \
-    -DSPH_BUILD_VALIDATION=OFF > /tmp/gpu-convergence-configure.log 2>&1 || { cat /tmp/gpu-convergence-configure.log; exit 1; }
+  sph_gpu_configure build-gpu "$commit" /tmp/gpu-convergence-configure.log || { cat /tmp/gpu-convergence-configure.log; exit 1; }
 fi
-cmake --build build-gpu -j "$(nproc)" --target sph > /tmp/gpu-convergence-build.log 2>&1 || { tail -30 /tmp/gpu-convergence-build.log; exit 1; }
+sph_gpu_build build-gpu /tmp/gpu-convergence-build.log sph || { tail -30 /tmp/gpu-convergence-build.log; exit 1; }
 echo "== $study, commit $commit, sph built at $(( $(date +%s) - t0 )) s"
 read -r name root results < <("$py" -c "
 import sys, yaml

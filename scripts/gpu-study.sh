@@ -31,12 +31,11 @@ logdir=$(mktemp -d)
 log() { echo "== $*" | tee -a "$logdir/summary.txt"; }
 commit=${SPH_COMMIT:-$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)}
 build=${STUDY_BUILD_DIR:-build-gpu}
+source scripts/gpu-build.sh
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 \
-    -DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc -DSPH_GIT_COMMIT_OVERRIDE="$commit" \
-    -DSPH_BUILD_VALIDATION=OFF > "$logdir/configure.log" 2>&1 || { log "configure FAILED"; exit 1; }
+  sph_gpu_configure "$build" "$commit" "$logdir/configure.log" || { log "configure FAILED"; exit 1; }
 fi
-cmake --build "$build" -j "$(nproc)" --target sph > "$logdir/build.log" 2>&1 || { log "build FAILED"; tail -30 "$logdir/build.log"; exit 1; }
+sph_gpu_build "$build" "$logdir/build.log" sph || { log "build FAILED"; tail -30 "$logdir/build.log"; exit 1; }
 log "study $study, commit $commit, sph built at $(elapsed) s"
 name=$("$py" -c "import yaml,sys; print(yaml.safe_load(open(sys.argv[1]))['name'])" "$study")
 root=$("$py" -c "import yaml,sys; print(yaml.safe_load(open(sys.argv[1]))['output_root'])" "$study")
