@@ -39,6 +39,12 @@ if [[ -x build-gpu/app/sph-mpi ]] && command -v mpirun > /dev/null; then
       -o /tmp/sph-tiny-np$np --engine gpu -q > "$OUT/run-tiny-gpu-np$np.log" 2>&1
     log "tiny run (gpu, $np MPI ranks sharing the GPU): rc=$? $(grep -E 'peak axial|finished' "$OUT/run-tiny-gpu-np$np.log" | tr '\n' ' ')"
   done
+  # The full lander (four pads on one rigid body), one GPU and 2 GPU ranks.
+  rm -rf /tmp/sph-lander && ./build-gpu/app/sph run data/scenes/tiny/lander-four-pads.yaml -o /tmp/sph-lander --engine gpu -q \
+    > "$OUT/run-lander-gpu.log" 2>&1; log "tiny lander (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-lander-gpu.log")"
+  rm -rf /tmp/sph-lander-np2 && mpirun -np 2 ./build-gpu/app/sph-mpi run data/scenes/tiny/lander-four-pads.yaml \
+    -o /tmp/sph-lander-np2 --engine gpu -q > "$OUT/run-lander-gpu-np2.log" 2>&1
+  log "tiny lander (gpu, 2 MPI ranks sharing the GPU): rc=$? $(grep -E 'peak axial' "$OUT/run-lander-gpu-np2.log")"
 fi
 if [[ "${SANITIZERS:-1}" == 1 ]] && command -v compute-sanitizer > /dev/null; then
   for tool in ${SANITIZER_TOOLS:-memcheck racecheck}; do
