@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "sph/distributed/mpi_session.hpp"
 #include "sph/reference/cpu_engine.hpp"
@@ -563,34 +564,43 @@ InstabilityReport MpiDomain::agree_on_instability(const InstabilityReport& local
   return r;
 }
 
-DistributedCpuEngine make_distributed_cpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
-                                                 reference::CpuEngineOptions engine_options, DecompositionOptions options,
-                                                 const SlabDecomposition* slabs) {
+namespace {
+
+/// This rank's domain (slabs of `all`, or `slabs`) and its slab of `all`: what both engines'
+/// makers start from.
+std::pair<std::unique_ptr<MpiDomain>, ParticleSet> domain_and_slab(const Scene& scene, const ParticleSet& all,
+                                                                   MPI_Comm comm, DecompositionOptions options,
+                                                                   const SlabDecomposition* slabs) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   const SlabDecomposition d =
       slabs != nullptr ? *slabs : MpiDomain::initial(all, longest_horizontal_axis(scene), size);
+  return {std::make_unique<MpiDomain>(comm, d, options), MpiDomain::take_slab(all, d, rank)};
+}
+
+}  // namespace
+
+DistributedCpuEngine make_distributed_cpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
+                                                 reference::CpuEngineOptions engine_options, DecompositionOptions options,
+                                                 const SlabDecomposition* slabs) {
+  auto [domain, slab] = domain_and_slab(scene, all, comm, options, slabs);
   DistributedCpuEngine out;
-  out.domain = std::make_unique<MpiDomain>(comm, d, options);
+  out.domain = std::move(domain);
   engine_options.domain = out.domain.get();
-  out.engine = std::make_unique<reference::CpuEngine>(scene, MpiDomain::take_slab(all, d, rank), engine_options);
+  out.engine = std::make_unique<reference::CpuEngine>(scene, std::move(slab), engine_options);
   return out;
 }
 
 DistributedGpuEngine make_distributed_gpu_engine(const Scene& scene, const ParticleSet& all, MPI_Comm comm,
                                                  solver::GpuEngineOptions engine_options, DecompositionOptions options,
                                                  const SlabDecomposition* slabs) {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-  const SlabDecomposition d =
-      slabs != nullptr ? *slabs : MpiDomain::initial(all, longest_horizontal_axis(scene), size);
+  auto [domain, slab] = domain_and_slab(scene, all, comm, options, slabs);
   DistributedGpuEngine out;
-  out.domain = std::make_unique<MpiDomain>(comm, d, options);
+  out.domain = std::move(domain);
   engine_options.domain = out.domain.get();
   engine_options.whole_run = &all;
-  out.engine = solver::make_gpu_engine(scene, MpiDomain::take_slab(all, d, rank), engine_options);
+  out.engine = solver::make_gpu_engine(scene, slab, engine_options);
   return out;
 }
 

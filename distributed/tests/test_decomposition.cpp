@@ -12,9 +12,8 @@
 #include <set>
 #include <vector>
 
-#include <filesystem>
-#include <unistd.h>
 
+#include "mpi_test_support.hpp"
 #include "sph/distributed/mpi_domain.hpp"
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/distributed/mpi_session.hpp"
@@ -30,16 +29,8 @@ using sph::distributed::DistributedCpuEngine;
 using sph::distributed::MpiDomain;
 using sph::distributed::SlabDecomposition;
 
-int world_rank() {
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-int world_size() {
-  int s = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-}
+using sph::test::world_rank;
+using sph::test::world_size;
 
 /// Every rank's `local` values concatenated in rank order, on every rank.
 template <class T>
@@ -313,21 +304,13 @@ TEST(Checkpoint, ADecomposedEngineContinuesBitForBitFromItsCheckpointFile) {
   sph::io::Checkpoint c;
   c.scene_yaml = "test";
   a.engine->save_state(c.engine);
-  std::int64_t pid = ::getpid();
-  MPI_Bcast(&pid, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("sph-mpi-checkpoint-" + std::to_string(pid));
-  std::string path;
   if (world_rank() == 0) {
     EXPECT_EQ(c.engine.data.integer("ranks"), world_size());
     EXPECT_EQ(c.engine.particle_count, generated.size());
-    path = sph::io::write_checkpoint(dir.string(), c, 2);
   }
-  path = sph::distributed::broadcast_text(MPI_COMM_WORLD, path, 0);
-  const sph::io::Checkpoint back = sph::io::read_checkpoint(path);
+  const sph::io::Checkpoint back = sph::test::checkpoint_through_a_file(c, "sph-mpi-checkpoint-");
   DistributedCpuEngine b = sph::distributed::make_distributed_cpu_engine(scene, generated, MPI_COMM_WORLD);
   b.engine->restore_state(back.engine);
-  MPI_Barrier(MPI_COMM_WORLD);
-  if (world_rank() == 0) std::filesystem::remove_all(dir);
   EXPECT_EQ(b.engine->owned_count(), a.engine->owned_count());
   EXPECT_EQ(b.domain->slabs().cuts, a.domain->slabs().cuts);
   for (int s = 0; s < 25; ++s) {

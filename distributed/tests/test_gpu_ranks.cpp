@@ -10,17 +10,16 @@
 // kGpuHeadline, momentum over all ranks within kMomentumRoundOffFloat.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "compare.hpp"
+#include "mpi_test_support.hpp"
 #include "require_gpu.hpp"
 #include "sph/distributed/mpi_domain.hpp"
 #include "sph/distributed/mpi_session.hpp"
@@ -34,16 +33,8 @@ namespace {
 
 using sph::distributed::DistributedGpuEngine;
 
-int world_rank() {
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-int world_size() {
-  int s = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-}
+using sph::test::world_rank;
+using sph::test::world_size;
 
 /// Every rank's values concatenated in rank order, on every rank.
 std::vector<double> gather_all(const std::vector<double>& local) {
@@ -210,21 +201,13 @@ TEST(GpuRanks, ACheckpointContinuesTheRun) {
   sph::io::Checkpoint c;
   c.scene_yaml = "test";
   a.engine->save_state(c.engine);
-  std::int64_t pid = ::getpid();
-  MPI_Bcast(&pid, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("sph-gpu-ranks-" + std::to_string(pid));
-  std::string path;
   if (world_rank() == 0) {
     EXPECT_EQ(c.engine.data.integer("ranks"), world_size());
     EXPECT_EQ(c.engine.particle_count, initial.size());
-    path = sph::io::write_checkpoint(dir.string(), c, 2);
   }
-  path = sph::distributed::broadcast_text(MPI_COMM_WORLD, path, 0);
-  const sph::io::Checkpoint back = sph::io::read_checkpoint(path);
+  const sph::io::Checkpoint back = sph::test::checkpoint_through_a_file(c, "sph-gpu-ranks-");
   DistributedGpuEngine b = sph::distributed::make_distributed_gpu_engine(scene, initial, MPI_COMM_WORLD);
   b.engine->restore_state(back.engine);
-  MPI_Barrier(MPI_COMM_WORLD);
-  if (world_rank() == 0) std::filesystem::remove_all(dir);
   for (int s = 0; s < half; ++s) {
     a.engine->step();
     b.engine->step();
