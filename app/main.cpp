@@ -75,19 +75,7 @@ int run_and_report(const sph::Scene& scene, bool use_gpu, sph::solver::GpuPrecis
                    r.message.c_str(), output.c_str());
       return r.status == sph::RunStatus::unstable ? kExitUnstable : kExitFailed;
     }
-    std::printf("sph: finished '%s' in %.1f s (%.3g particle-steps/s)\n", scene.name.c_str(),
-                r.summary["performance"]["wall_seconds"].get<double>(),
-                r.summary["performance"]["particle_steps_per_second"].get<double>());
-    for (const auto& b : r.summary["bodies"]) {
-      std::printf("  %s: peak axial force %.2f N at t = %.2f ms; max penetration depth %.2f mm at t = %.2f ms; "
-                  "final depth %.2f mm\n",
-                  b["name"].get<std::string>().c_str(), b["peak_axial_force_n"].get<double>(),
-                  1e3 * b["peak_axial_force_time_s"].get<double>(), 1e3 * b["max_penetration_depth_m"].get<double>(),
-                  1e3 * b["max_penetration_depth_time_s"].get<double>(),
-                  1e3 * b["final_penetration_depth_m"].get<double>());
-    }
-    std::printf("  energy-balance error: %.3g (relative)\n  summary: %s/summary.json\n",
-                r.summary["energy"]["balance_error_relative"].get<double>(), output.c_str());
+    sph::print_run_result("sph", scene.name, "", r.summary, output);
     return 0;
   } catch (const std::exception& e) {
     try {

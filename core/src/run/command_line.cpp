@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -36,6 +37,22 @@ std::string default_output_directory(const std::string& scene_name) {
   const std::time_t now = std::time(nullptr);
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
   return "runs/" + scene_name + "-" + stamp;
+}
+
+void print_run_result(const std::string& program, const std::string& scene_name, const std::string& where,
+                      const nlohmann::json& summary, const std::string& output_directory) {
+  std::printf("%s: finished '%s'%s in %.1f s (%.3g particle-steps/s)\n", program.c_str(), scene_name.c_str(),
+              where.c_str(), summary["performance"]["wall_seconds"].get<double>(),
+              summary["performance"]["particle_steps_per_second"].get<double>());
+  for (const auto& b : summary["bodies"])
+    std::printf("  %s: peak axial force %.2f N at t = %.2f ms; max penetration depth %.2f mm at t = %.2f ms; "
+                "final depth %.2f mm\n",
+                b["name"].get<std::string>().c_str(), b["peak_axial_force_n"].get<double>(),
+                1e3 * b["peak_axial_force_time_s"].get<double>(), 1e3 * b["max_penetration_depth_m"].get<double>(),
+                1e3 * b["max_penetration_depth_time_s"].get<double>(),
+                1e3 * b["final_penetration_depth_m"].get<double>());
+  std::printf("  energy-balance error: %.3g (relative)\n  summary: %s/summary.json\n",
+              summary["energy"]["balance_error_relative"].get<double>(), output_directory.c_str());
 }
 
 void install_stop_signal_handlers(const char* message) {

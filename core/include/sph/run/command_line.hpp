@@ -4,6 +4,8 @@
 // available memory, and the SIGINT/SIGTERM handler that asks the run driver to stop.
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace sph {
 
 /// Exit statuses of `sph run` and `sph-mpi run` (docs/OUTPUTS.md).
@@ -20,6 +22,12 @@ double available_memory_bytes();
 
 /// runs/<scene name>-<local time YYYYmmdd-HHMMSS>.
 std::string default_output_directory(const std::string& scene_name);
+
+/// The closing lines of a completed run on stdout: "<program>: finished '<scene>'<where> in W s
+/// (R particle-steps/s)", each body's peak axial force, maximum and final penetration depth,
+/// the energy-balance error and where summary.json is (from `summary`, the run's summary.json).
+void print_run_result(const std::string& program, const std::string& scene_name, const std::string& where,
+                      const nlohmann::json& summary, const std::string& output_directory);
 
 /// SIGINT and SIGTERM call request_stop (run_driver.hpp) and write `message` to stderr (it
 /// must outlive the program: a string literal); the handler resets itself, so a second signal
