@@ -2,8 +2,8 @@
 # (SPEC.md §1) for the paper's case 2, each at dp = 8, 5.66 and 4 mm, on the GPU: the value per
 # kernel at each spacing (against the hyperbolic kernel) and per kernel an observed order and
 # extrapolation over the three spacings. h/dp = 1.7 for all three (the scene default). About
-# 8 min on one H100 (9 runs, the three hyperbolic ones shared with
-# convergence-spacing-paper.yaml).
+# 1.5 min on one H100 (9 runs of 0.05 s, the three hyperbolic ones shared with
+# convergence-spacing-paper.yaml, whose header says why 0.05 s of the scene's 0.15 s is enough).
 #   /usr/bin/python3 verification/convergence/converge.py data/studies/convergence-kernel.yaml
 name: convergence-kernel
 description: >-
@@ -16,6 +16,7 @@ results_dir: benchmarks/results/convergence-kernel
 quantities: [peak_axial_force_n, max_penetration_depth_m]
 overrides:
   run.snapshot_every_steps: 0
+  run.end_time_s: 0.05             # as convergence-spacing-paper.yaml (its header says why)
 ladders:
   - name: kernel
     kind: kernel

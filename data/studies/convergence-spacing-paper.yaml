@@ -3,10 +3,17 @@
 # itself compared 2 and 1 mm, Fig. 5b), on the GPU. Issue 5 parts 1 and 2:
 #   /usr/bin/python3 verification/convergence/converge.py data/studies/convergence-spacing-paper.yaml
 #   /usr/bin/python3 verification/convergence/converge.py cheapest data/studies/convergence-spacing-paper.yaml --tolerance 0.05
-# Cost on one H100 (from the 35 min of the dp = 2 mm case, particle-steps scaling as dp^-4):
-# spacing ladder about 50 min (2 mm: 35, 2.83 mm: 9, 4 mm: 2.2, 5.66 mm: 0.6, 8 mm: 0.15);
-# CFL ladder at dp = 4 mm about 13 min; the CPU run of the engine ladder (dp = 8 mm, 1.2e9
-# particle-steps) about 20 min on 16 cores. One ladder alone: --ladder spacing.
+# Run length (chosen): 0.05 s of the scene's 0.15 s. The studied quantities are the peak axial
+# force and the maximum penetration depth, not the final depth: in the 0.15 s runs at dp = 8,
+# 5.66 and 4 mm (commit 1845b25, verification/convergence/results/convergence-spacing-paper/)
+# the peak force comes at 3 ms, the maximum depth at 13 ms, and the pad leaves the soil by 25 ms,
+# rebounding at up to 0.8 m/s; in free flight it cannot come back down before 2 x 0.8/9.81 =
+# 0.16 s, so nothing after 0.05 s can change either maximum. The analysis flags a run whose body
+# is still in contact at its end (then extend run.end_time_s).
+# Cost on one H100 (the 0.15 s runs' 6.9, 22.5 and 82.5 s over three; particle-steps growing as
+# dp^-4 below 4 mm): 8 mm 2.3 s, 5.66 mm 7.5 s, 4 mm 28 s, 2.83 mm about 2 min, 2 mm about 7 min;
+# CFL ladder at dp = 4 mm about 3 min; the CPU run of the engine ladder (dp = 8 mm, about 4e8
+# particle-steps) about 20 min on 2 cores. One ladder alone: --ladder spacing.
 # The bed 0.35 m is not a whole number of 8, 5.66 or 2.83 mm spacings: each level's bed is
 # rounded to whole spacings (bed_snap: nearest; at most 0.6 %, recorded per run).
 # Output root shared with convergence-hdp.yaml and convergence-kernel.yaml: their dp = 8, 5.66
@@ -24,6 +31,7 @@ results_dir: benchmarks/results/convergence-spacing-paper
 quantities: [peak_axial_force_n, max_penetration_depth_m]
 overrides:
   run.snapshot_every_steps: 0      # initial and final snapshots only (the paper scene: every 1000)
+  run.end_time_s: 0.05             # see the header: both maxima come before 25 ms
 ladders:
   - name: spacing
     kind: particle_spacing
