@@ -1,12 +1,18 @@
 // sph: the command-line program.
-//   sph run [SCENE] [-o DIR] [--engine cpu|gpu|auto] [--threads N] [--quiet]
-//   sph run --restart DIR [SCENE] [--engine ...] [--threads N] [--quiet]
+//   sph run [SCENE] [-o DIR] [--engine cpu|gpu|auto] [--precision float32|float64] [--threads N]
+//           [--quiet]
+//   sph run --restart DIR [SCENE] [--engine ...] [--precision ...] [--threads N] [--quiet]
 //   sph validate SCENE
 //
-// Exit status: 0 success; 1 the run failed (FAILED); 2 bad input (scene, output directory, a
-// refused restart), nothing run; 3 --engine gpu without a usable GPU; 4 interrupted by SIGINT or
-// SIGTERM after writing a checkpoint (INTERRUPTED: continue with --restart); 5 the watchdog
-// stopped an unstable run (FAILED, the last checkpoint is the last good state).
+// --precision picks the GPU engine's real type (float32 by default; float64 for checks, the
+// GpuEngineT<double> instantiation); the CPU engine is float64 only, so --precision float32 with
+// it is bad input, and a restart continues in the checkpoint's precision.
+//
+// Exit status: 0 success; 1 the run failed (FAILED); 2 bad input (arguments, scene, output
+// directory, a refused restart, --precision float32 on the CPU engine), nothing run; 3 --engine
+// gpu without a usable GPU; 4 interrupted by SIGINT or SIGTERM after writing a checkpoint
+// (INTERRUPTED: continue with --restart); 5 the watchdog stopped an unstable run (FAILED, the
+// last checkpoint is the last good state).
 
 #include <cstring>
 #include <cstdio>
@@ -104,7 +110,8 @@ std::string first_difference(const std::string& a, const std::string& b) {
 }
 
 int command_restart(const std::string& dir, const std::string& scene_path, const std::string& output,
-                    const std::string& engine_choice, int threads, bool quiet) {
+                    const std::string& engine_choice, const std::string& precision_choice, int threads,
+                    bool quiet) {
   if (!output.empty()) {
     std::fprintf(stderr, "sph: --restart continues the run in its own directory; -o is not allowed with it\n");
     return kExitBadInput;
@@ -171,6 +178,14 @@ int command_restart(const std::string& dir, const std::string& scene_path, const
                  checkpoint.engine.precision.c_str());
     return kExitBadInput;
   }
+  // Likewise its precision (the engine's real type is part of its state); "" = not given.
+  if (!precision_choice.empty() && precision_choice != checkpoint.engine.precision) {
+    std::fprintf(stderr, "sph: cannot restart '%s' with --precision %s: its checkpoint was written by the %s engine in "
+                 "%s, which must continue it; leave out --precision (or give --precision %s)\n",
+                 dir.c_str(), precision_choice.c_str(), checkpoint.engine.engine.c_str(),
+                 checkpoint.engine.precision.c_str(), checkpoint.engine.precision.c_str());
+    return kExitBadInput;
+  }
   std::string why_no_gpu;
   if (gpu_checkpoint && !sph::solver::gpu_usable(&why_no_gpu)) {
     std::fprintf(stderr, "sph: cannot restart '%s': its checkpoint was written by the GPU engine and %s\n",
@@ -215,8 +230,20 @@ int command_validate(const std::string& path) {
   }
 }
 
-int command_run(const std::string& path, std::string output, const std::string& engine_choice, int threads,
-                bool quiet) {
+/// The message for --precision float32 on the CPU engine (it has no float32 arithmetic).
+void print_cpu_precision_refusal(const std::string& how_chosen) {
+  std::fprintf(stderr, "sph: --precision float32: %s, which computes in float64 only; allowed with it: --precision "
+               "float64 (or leave --precision out); float32 is the GPU engine's (--engine gpu)\n",
+               how_chosen.c_str());
+}
+
+int command_run(const std::string& path, std::string output, const std::string& engine_choice,
+                const std::string& precision_choice, int threads, bool quiet) {
+  // precision_choice: "" (not given: the engine's default), "float32" or "float64" (CLI11 checks).
+  if (engine_choice == "cpu" && precision_choice == "float32") {  // refused before probing a GPU
+    print_cpu_precision_refusal("--engine cpu is the CPU reference engine");
+    return kExitBadInput;
+  }
   const double memory = available_memory_bytes();
   sph::Scene scene;
   std::string note;
@@ -227,15 +254,22 @@ int command_run(const std::string& path, std::string output, const std::string& 
     return kExitNoGpu;
   }
   const bool use_gpu = gpu_ok;
+  if (!use_gpu && precision_choice == "float32") {  // --engine auto fell back to the CPU engine
+    print_cpu_precision_refusal("--engine auto chose the CPU reference engine (" + why_no_gpu + ")");
+    return kExitBadInput;
+  }
+  // The GPU engine's real type: float32 unless float64 is asked for (unused on the CPU engine).
+  const sph::solver::GpuPrecision gpu_precision =
+      precision_choice == "float64" ? sph::solver::GpuPrecision::float64 : sph::solver::GpuPrecision::float32;
   if (engine_choice == "auto")
     note = use_gpu ? "auto: using the GPU (" + sph::solver::gpu_description() + ")"
                    : "auto: " + why_no_gpu + "; using the CPU reference engine";
   else
     note = engine_choice + ": requested";
+  if (!precision_choice.empty()) note += "; --precision " + precision_choice;
   const double engine_memory = use_gpu ? sph::solver::gpu_free_memory_bytes() : memory;
-  const double bytes_per_particle =
-      use_gpu ? sph::solver::gpu_bytes_per_particle(sph::solver::GpuPrecision::float32)
-              : sph::reference::CpuEngine::bytes_per_particle(1.7);
+  const double bytes_per_particle = use_gpu ? sph::solver::gpu_bytes_per_particle(gpu_precision)
+                                            : sph::reference::CpuEngine::bytes_per_particle(1.7);
   try {
     if (path.empty()) {
       scene = sph::app::builtin_default_scene(use_gpu, engine_memory);
@@ -260,10 +294,10 @@ int command_run(const std::string& path, std::string output, const std::string& 
     std::fprintf(stderr, "sph: %s\n", e.what());
     return kExitBadInput;
   }
-  std::fprintf(stderr, "sph: scene '%s' (%s), engine: %s\nsph: output: %s\n", scene.name.c_str(),
-               scene.source_path.c_str(), note.c_str(), output.c_str());
-  return run_and_report(scene, use_gpu, sph::solver::GpuPrecision::float32, threads, quiet, note, output, *directory,
-                        nullptr);
+  const char* precision_name = !use_gpu || gpu_precision == sph::solver::GpuPrecision::float64 ? "float64" : "float32";
+  std::fprintf(stderr, "sph: scene '%s' (%s), engine: %s (%s)\nsph: output: %s\n", scene.name.c_str(),
+               scene.source_path.c_str(), note.c_str(), precision_name, output.c_str());
+  return run_and_report(scene, use_gpu, gpu_precision, threads, quiet, note, output, *directory, nullptr);
 }
 
 }  // namespace
@@ -272,7 +306,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Footpad-on-regolith SPH: elastoplastic (Drucker-Prager) soil and rigid bodies"};
   app.require_subcommand(1);
 
-  std::string scene_path, output, engine = "auto", restart;
+  std::string scene_path, output, engine = "auto", precision, restart;  // precision "": not given
   int threads = 0;
   bool quiet = false;
   CLI::App* run = app.add_subcommand("run", "Run a scene (default: the built-in footpad case sized for this machine)");
@@ -280,12 +314,17 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output, "New output directory (default: runs/<scene>-<time>)");
   run->add_option("--engine", engine, "Engine: auto (GPU if usable, else CPU), cpu, gpu")
       ->check(CLI::IsMember({"auto", "cpu", "gpu"}));
+  run->add_option("--precision", precision,
+                  "Real type: float32 (the GPU engine's default) or float64 (GPU check runs); the CPU engine is "
+                  "float64 only (float32 is refused); with --restart it must be the checkpoint's")
+      ->check(CLI::IsMember({"float32", "float64"}));
   run->add_option("--threads", threads, "CPU threads (default: all)")->check(CLI::Range(0, 4096));
   run->add_flag("-q,--quiet", quiet, "No progress line");
   run->add_option("--restart", restart,
                   "Continue the unfinished run in DIR from its last checkpoint (interrupted, or killed); "
                   "SCENE, if given, must be the run's scene; no -o");
-  run->footer("Exit status: 0 done; 1 failed; 2 bad input or refused restart; 3 no usable GPU for --engine gpu; "
+  run->footer("Exit status: 0 done; 1 failed; 2 bad input (including --precision float32 on the CPU engine) or refused "
+              "restart; 3 no usable GPU for --engine gpu; "
               "4 interrupted by SIGINT/SIGTERM after a checkpoint (resume with --restart DIR); 5 stopped by the "
               "watchdog (the simulation became unstable).");
 
@@ -293,12 +332,18 @@ int main(int argc, char** argv) {
   CLI::App* validate = app.add_subcommand("validate", "Check a scene file without running it");
   validate->add_option("scene", validate_path, "Scene file (YAML)")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // app.exit prints the help or the error; a bad argument (e.g. a value outside a check, CLI11's
+    // status 105) is bad input, so it gets the documented status 2 rather than CLI11's own codes.
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
   if (*run && !restart.empty()) {
     const std::string engine_given = run->count("--engine") > 0 ? engine : "auto";
-    return command_restart(restart, scene_path, output, engine_given, threads, quiet);
+    return command_restart(restart, scene_path, output, engine_given, precision, threads, quiet);
   }
-  if (*run) return command_run(scene_path, output, engine, threads, quiet);
+  if (*run) return command_run(scene_path, output, engine, precision, threads, quiet);
   if (*validate) return command_validate(validate_path);
   return 0;
 }

@@ -7,3 +7,8 @@ set_tests_properties(cli_end_to_end PROPERTIES LABELS verification TIMEOUT 900)
 add_test(NAME cli_restart COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_restart_cli.py
          $<TARGET_FILE:sph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_restart PROPERTIES LABELS verification TIMEOUT 900)
+# Issue 5: sph run --precision (float32 refused on the CPU engine, bad values, restarts in another
+# precision refused; the GPU engine's float32/float64 where a GPU is usable).
+add_test(NAME cli_precision COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_precision_cli.py
+         $<TARGET_FILE:sph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_precision PROPERTIES LABELS verification TIMEOUT 600)
