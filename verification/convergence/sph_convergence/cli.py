@@ -113,7 +113,8 @@ def cmd_plan(study, plan, args):
         state, reason = runner.run_state(run)
         ladders = [n for n, lvs in plan.levels.items() if any(lv.run is run for lv in lvs)]
         snap = f", bed snapped {100 * run.bed_snap_change:.2g} %" if run.bed_snap_change else ""
-        print(f"  {label:40s} {state:10s} engine {run.engine:4s} ladders {','.join(ladders)}"
+        print(f"  {label:40s} {state:10s} engine {run.engine:4s} "
+              f"{run.precision or 'default':7s} ladders {','.join(ladders)}"
               f"{snap}  ({reason})")
     return 0
 
@@ -243,8 +244,10 @@ def cmd_cheapest(study, plan, args):
     for q in qs:
         print(f"  {q}: {best['values'][q]:.6g}, error {100 * best['errors'][q]:.3g} %")
     print(f"  scene: {os.path.relpath(best['scene_file'])}")
-    print(f"  rerun: sph run {os.path.relpath(best['scene_file'])} --engine "
-          f"{plan.runs[best['label']].engine}")
+    run = plan.runs[best["label"]]
+    precision = f" --precision {run.precision_option}" if run.precision_option else ""
+    print(f"  rerun: sph run {os.path.relpath(best['scene_file'])} --engine {run.engine}"
+          f"{precision}")
     return 0
 
 

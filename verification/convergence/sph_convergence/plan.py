@@ -1,12 +1,13 @@
 """The runs a study implies: one derived scene per configuration, shared between ladders.
 
 A configuration is the base scene with the study's overrides, the ladder's overrides and the
-level's own setting (spacing, bed size, h/dp, kernel, CFL number, a scene key, or the engine).
+level's own setting (spacing, bed size, h/dp, kernel, CFL number, a scene key, the engine, or the
+precision: `sph run --precision`, not a scene key).
 Two levels that come to the same configuration (e.g. dp = 4 mm at h/dp = 1.7 in both the spacing
 and the h/dp ladder) share one run. Its label names the spacing and every setting that differs
 from the base scene, e.g. `dp-4mm`, `dp-4mm_hdp-1.3`, `dp-8mm_bed-0.4x0.4x0.35`,
-`dp-4mm_engine-cpu`; the run lives in `<output_root>/runs/<label>/` and its scene file beside it
-as `<output_root>/runs/<label>.yaml`.
+`dp-4mm_engine-cpu`, `dp-8mm_precision-float64`; the run lives in `<output_root>/runs/<label>/`
+and its scene file beside it as `<output_root>/runs/<label>.yaml`.
 
 Bed sizes: the scene loader requires each side of the bed to be a whole number of particle
 spacings (core/src/scene/scene_validate.cpp), and a ladder such as dp = 8, 5.66, 4, 2.83, 2 mm
@@ -14,6 +15,15 @@ on a 0.6 x 0.6 x 0.35 m bed cannot satisfy it at every level. With `bed_snap: ne
 default) each side is rounded to the nearest whole number of spacings of its level; the change
 is recorded per run (`bed_snap` in the plan and in results.json) and must stay within
 `bed_snap_tolerance` (relative, default 0.02).
+
+Precision: a GPU run computes in the precision its ladder asks (a `precision` ladder), else the
+study's `precision`, else float32 (the GPU engine's default); a CPU run in float64, the only one
+the CPU engine has; an `auto` run in what its ladder or the study asks, else whatever sph picks
+(None: not checked). The label gets `precision-float64` whenever a run asks float64 of the GPU,
+also when the study's own precision is float64, so that studies sharing an output_root never
+share a run between precisions; an `auto` run that asks a precision gets `precision-<it>` (what
+auto computes in otherwise depends on the machine, and sph refuses float32 where auto falls back
+to the CPU).
 """
 
 import copy
@@ -133,6 +143,13 @@ class Run:
     bed_requested: list
     bed_snapped: list
     dp: float
+    precision: object = None  # what summary.json engine.precision must say; None: not asked
+
+    @property
+    def precision_option(self):
+        """The `sph run --precision` value: given for GPU (and auto) runs that ask one, never for
+        CPU runs (float64 is the CPU engine's only precision, and float32 is refused there)."""
+        return None if self.engine == "cpu" else self.precision
 
     @property
     def bed_snap_change(self):
@@ -167,6 +184,22 @@ def snap_bed(bed, dp):
         n = max(4, int(math.floor(side / dp + 0.5)))
         out.append(round(n * dp, 12))
     return out
+
+
+def run_precision(study, ladder, engine, asked):
+    """The precision a run of `engine` computes in (see the module docstring); asked: the value of
+    a precision ladder, else None. Float32 on the CPU engine is a PlanError (the engine may come
+    from converge.py --engine, after the study file was checked)."""
+    if engine == "cpu":
+        why = studyfile.cpu_precision_problem(asked) if asked is not None else None
+        if why:
+            raise PlanError(f"{study.path}: ladder '{ladder.name}': value {asked}: {why}")
+        return "float64"
+    if asked is not None:
+        return asked
+    if engine == "gpu":
+        return study.precision or studyfile.DEFAULT_PRECISION
+    return study.precision           # auto: only what the study asks
 
 
 def make_plan(study):
@@ -236,6 +269,8 @@ def make_plan(study):
             engine = ld.engine or study.engine
             if ld.kind == "engine":
                 engine = value
+            elif ld.kind == "precision":
+                pass                 # sph run --precision, not a scene key
             else:
                 try:
                     put(doc, ld.key, value)
@@ -278,12 +313,18 @@ def make_plan(study):
                 parts.append(_label_part(key, settings[key]))
             if engine != study.engine:
                 parts.append(f"engine-{engine}")
+            precision = run_precision(study, ld, engine,
+                                      value if ld.kind == "precision" else None)
+            if engine != "cpu" and precision is not None and \
+                    (engine == "auto" or precision != studyfile.DEFAULT_PRECISION):
+                parts.append(f"precision-{precision}")
             label = "_".join(parts)
             doc_named = {"name": f"{base_name}_{label}"}
             doc_named.update(doc)
             if label in runs:
                 prev = runs[label]
-                if prev.scene_doc != doc_named or prev.engine != engine:
+                if prev.scene_doc != doc_named or prev.engine != engine or \
+                        prev.precision != precision:
                     raise PlanError(f"{study.path}: ladder '{ld.name}': two different "
                                     f"configurations share the run label '{label}'")
                 run = prev
@@ -292,7 +333,8 @@ def make_plan(study):
                           scene_path=os.path.join(runs_dir, label + ".yaml"),
                           run_dir=os.path.join(runs_dir, label),
                           log_path=os.path.join(runs_dir, label + ".log"),
-                          bed_requested=bed_req, bed_snapped=bed_new, dp=float(dp))
+                          bed_requested=bed_req, bed_snapped=bed_new, dp=float(dp),
+                          precision=precision)
                 runs[label] = run
             levels[ld.name].append(Level(ladder=ld.name, value=value, spacing=spacing, run=run))
     return Plan(study=study, base_doc=base, runs=runs, levels=levels)
@@ -312,5 +354,6 @@ def scene_text(plan, run):
     if run.bed_snapped != run.bed_requested:
         lines.append(f"  domain.bed_size_m: {_fmt_value(run.bed_requested)} snapped to "
                      f"{_fmt_value(run.bed_snapped)} (whole numbers of spacings)")
-    lines.append(f"Engine: {run.engine}")
+    lines.append(f"Engine: {run.engine}" +
+                 (f", precision {run.precision}" if run.precision else ""))
     return yamlio.dumps(run.scene_doc, header="\n".join(lines))

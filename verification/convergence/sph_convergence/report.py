@@ -53,7 +53,8 @@ def write_csv(study, plan, analysis, path):
                 w.writerow([ld.name, ld.kind, results._key_text(lv.value),
                             "" if lv.spacing is None else repr(lv.spacing), lv.run.label,
                             r["state"], repr(lv.run.dp), results._key_text(lv.run.bed_snapped),
-                            r.get("engine") or lv.run.engine, r.get("precision") or "",
+                            r.get("engine") or lv.run.engine,
+                            r.get("precision") or lv.run.precision or "",
                             _num(r.get("wall_seconds"), 6), _num(r.get("particle_steps_per_second"), 6),
                             r.get("particle_steps") or ""] +
                            [repr(r["quantities"].get(q)) if r["quantities"].get(q) is not None
@@ -144,7 +145,8 @@ def write_markdown(study, plan, analysis, checks, figures, path):
     for label, r in analysis["runs"].items():
         md.append(f"| `{label}` | {r['state']} | {_num(r['dp_m'] * 1000)} | "
                   f"{results._key_text(r['bed_size_m'])} | {r.get('engine') or r['engine_requested']} | "
-                  f"{r.get('precision') or '-'} | {_num(r.get('wall_seconds'), 4)} | "
+                  f"{r.get('precision') or r.get('precision_requested') or '-'} | "
+                  f"{_num(r.get('wall_seconds'), 4)} | "
                   f"{_num(r.get('particle_steps_per_second'), 3)} | " +
                   " | ".join(_num(r["quantities"].get(q), 6) for q in qs) + " |")
         for wmsg in r["warnings"]:

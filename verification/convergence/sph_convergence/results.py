@@ -28,7 +28,8 @@ def collect_run(run, study, state=None):
     else:
         state, reason = state
     row = {"label": run.label, "state": state, "reason": reason, "run_dir": run.run_dir,
-           "scene_file": run.scene_path, "engine_requested": run.engine, "dp_m": run.dp,
+           "scene_file": run.scene_path, "engine_requested": run.engine,
+           "precision_requested": run.precision, "dp_m": run.dp,
            "bed_size_m": run.bed_snapped, "bed_snap_change": run.bed_snap_change,
            "settings": run.settings, "quantities": {}, "warnings": []}
     if state != runner.COMPLETE:
@@ -122,6 +123,8 @@ def _reference_index(ladder, values):
         return max(range(len(values)), key=lambda i: values[i][0] * values[i][1] * values[i][2])
     if kind in ("particle_spacing", "cfl_number"):  # the finest
         return min(range(len(values)), key=lambda i: values[i])
+    if kind == "precision" and "float64" in values:  # the more exact arithmetic
+        return values.index("float64")
     return 0
 
 

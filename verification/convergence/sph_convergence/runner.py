@@ -14,7 +14,8 @@ success; a failed run writes FAILED and renames its files *.incomplete):
               removed and rerun only when it has no checkpoint to continue from
   incomplete  no summary.json, or *.incomplete files -> rerun only with --retry
   stale       complete, but of another configuration (its scene file or its resolved scene
-              differs from what the study asks now) -> reported; rerun only with --rerun-stale
+              differs from what the study asks now, or its summary.json engine.precision is not
+              the precision the run asks) -> reported; rerun only with --rerun-stale
   complete    summary.json present, no FAILED, no RUNNING
 """
 
@@ -101,6 +102,11 @@ def run_state(run, scene_text=None):
     if got_name != run.scene_doc.get("name"):
         return STALE, (f"summary.json is of scene '{got_name}', the study asks for "
                        f"'{run.scene_doc.get('name')}'")
+    if run.precision is not None:
+        got = (doc.get("engine") or {}).get("precision")
+        if got != run.precision:
+            return STALE, (f"summary.json engine.precision is {got or 'missing'}, the study asks "
+                           f"for {run.precision}")
     if scene_text is not None and os.path.isfile(run.scene_path):
         try:
             on_disk = yamlio.load_file(run.scene_path)
@@ -143,17 +149,28 @@ def has_checkpoint(run_dir):
     return bool(glob.glob(os.path.join(run_dir, "checkpoints", "checkpoint_*.h5")))
 
 
-def run_one(sph, run, threads=None, timeout_s=None, log=print, restart=False):
-    """Runs `sph run SCENE -o DIR --engine E -q` (or, restart: `sph run --restart DIR -q`,
-    which continues an unfinished run with the engine that wrote its checkpoint); output to
-    the run's log file (appended to on a restart). Returns the return code (None on timeout)."""
-    os.makedirs(os.path.dirname(run.run_dir), exist_ok=True)
+def run_command(sph, run, threads=None, restart=False):
+    """The command line of a run: `sph run SCENE -o DIR --engine E [--precision P] -q`, with
+    --precision only where the run has one to pass (Run.precision_option: never on the CPU
+    engine); or, restart, `sph run --restart DIR -q`, which continues an unfinished run with the
+    engine and precision that wrote its checkpoint."""
     if restart:
         cmd = [sph, "run", "--restart", run.run_dir, "-q"]
     else:
-        cmd = [sph, "run", run.scene_path, "-o", run.run_dir, "--engine", run.engine, "-q"]
+        cmd = [sph, "run", run.scene_path, "-o", run.run_dir, "--engine", run.engine]
+        if run.precision_option is not None:
+            cmd += ["--precision", run.precision_option]
+        cmd.append("-q")
     if threads is not None:
         cmd += ["--threads", str(threads)]
+    return cmd
+
+
+def run_one(sph, run, threads=None, timeout_s=None, log=print, restart=False):
+    """Runs run_command(...); output to the run's log file (appended to on a restart). Returns
+    the return code (None on timeout)."""
+    os.makedirs(os.path.dirname(run.run_dir), exist_ok=True)
+    cmd = run_command(sph, run, threads, restart)
     try:
         done = sph_runs.run_logged(cmd, run.log_path, timeout_s=timeout_s, append=restart,
                                    tool="converge.py", log=log)
@@ -203,7 +220,8 @@ def execute(plan, sph, threads=None, retry=False, rerun_stale=False, dry_run=Fal
         return None, problems + invalid
     if dry_run:
         for label, run, state in todo:
-            log(f"  would run {label} ({state}) on engine {run.engine}")
+            log(f"  would run {label} ({state}) on engine {run.engine}" +
+                (f", precision {run.precision}" if run.precision else ""))
         return {}, problems
     for i, (label, run, state) in enumerate(todo, 1):
         if state in (MISSING, EMPTY):

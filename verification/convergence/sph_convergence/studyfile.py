@@ -17,6 +17,10 @@ NAME_RE = re.compile(r"^[A-Za-z0-9._-]+$")
 KEY_PATH_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]+\])?)*$")
 
 ENGINES = ("cpu", "gpu", "auto")
+# `sph run --precision`: the GPU engine's real type, float32 unless asked (app/main.cpp); the CPU
+# engine is float64 only and sph refuses float32 with it (exit status 2).
+PRECISIONS = ("float32", "float64")
+DEFAULT_PRECISION = "float32"
 KERNELS = ("hyperbolic", "cubic_spline", "wendland_c2")
 QUANTITIES = {
     # summary.json bodies[] key: (unit, description)
@@ -41,15 +45,16 @@ KINDS = {
                                "default": 1.7},
     "kernel": {"key": "numerics.kernel", "refines": False, "default": "hyperbolic"},
     "engine": {"key": None, "refines": False, "default": None},
+    "precision": {"key": None, "refines": False, "default": None},
     "scene_key": {"key": None, "refines": False, "default": None},
 }
 # Short names used in run labels.
 LABELS = {"numerics.particle_spacing_m": "dp", "numerics.smoothing_length_ratio": "hdp",
           "numerics.kernel": "kernel", "numerics.cfl_number": "cfl", "domain.bed_size_m": "bed"}
 
-TOP_KEYS = ("name", "description", "base_scene", "root", "engine", "threads", "output_root",
-            "results_dir", "quantities", "body", "overrides", "ladders", "reference", "expect",
-            "safety_factor", "timeout_s", "bed_snap", "bed_snap_tolerance")
+TOP_KEYS = ("name", "description", "base_scene", "root", "engine", "precision", "threads",
+            "output_root", "results_dir", "quantities", "body", "overrides", "ladders",
+            "reference", "expect", "safety_factor", "timeout_s", "bed_snap", "bed_snap_tolerance")
 LADDER_KEYS = ("name", "kind", "key", "values", "spacings", "reference", "overrides", "engine",
                "description")
 EXPECT_KEYS = ("ladder", "quantity", "observed_order", "fit_order", "convergence",
@@ -57,6 +62,15 @@ EXPECT_KEYS = ("ladder", "quantity", "observed_order", "fit_order", "convergence
 CONVERGENCE_EXPECT = ("monotone", "convergent", "any")
 REFERENCE_KEYS = ("ladder", "at", "method")
 REFERENCE_METHODS = ("finest_triplet", "least_squares")
+
+
+def cpu_precision_problem(value):
+    """Why a precision cannot run on the CPU engine (None when it can): it is float64 only."""
+    if value == "float64":
+        return None
+    return (f"precision {value} on the cpu engine: the CPU engine computes in float64 only "
+            "(sph run --precision refuses anything else); run this ladder on engine gpu, or "
+            "leave it out")
 
 
 class StudyError(ValueError):
@@ -93,7 +107,7 @@ def is_number(v):
 class Ladder:
     name: str
     kind: str
-    key: object          # scene key path (None for engine)
+    key: object          # scene key path (None for engine and precision)
     values: list
     spacings: list       # [] or dp values crossed with the values
     reference: object    # reference value (sensitivity) or None
@@ -143,6 +157,7 @@ class Study:
     bed_snap: str = "nearest"
     bed_snap_tolerance: float = 0.02
     reference_method: str = "finest_triplet"
+    precision: object = None  # the GPU runs' precision; None: float32, the GPU engine's default
 
     def ladder(self, name):
         for ld in self.ladders:
@@ -189,6 +204,10 @@ def _check_value(kind, v, where, problems, fname):
         if v not in ENGINES:
             problems.append(f"{fname}: {where}: value {v!r} is not allowed; allowed: "
                             f"{', '.join(ENGINES)}")
+    elif kind == "precision":
+        if v not in PRECISIONS:
+            problems.append(f"{fname}: {where}: value {v!r} is not allowed; allowed: "
+                            f"{', '.join(PRECISIONS)}")
     elif kind == "scene_key":
         if isinstance(v, dict) or v is None:
             problems.append(f"{fname}: {where}: expected a scalar or a list, got {v!r}")
@@ -277,6 +296,11 @@ def load_study(path):
     if engine not in ENGINES:
         problems.append(f"{fname}: engine: value {engine!r} is not allowed; allowed: "
                         f"{', '.join(ENGINES)}")
+    precision = doc.get("precision")
+    if precision is not None and precision not in PRECISIONS:
+        problems.append(f"{fname}: precision: value {precision!r} is not allowed; allowed: "
+                        f"{', '.join(PRECISIONS)} (the GPU runs' sph run --precision)")
+        precision = None
     threads = doc.get("threads")
     if threads is not None and not (isinstance(threads, int) and not isinstance(threads, bool)
                                     and 0 <= threads <= 4096):
@@ -375,7 +399,7 @@ def load_study(path):
                 key = None
         elif "key" in ld:
             problems.append(f"{fname}: {w}.key: only for kind scene_key (kind {kind} sets "
-                            f"{key or 'the engine'})")
+                            f"{key or 'the ' + kind})")
         values = ld.get("values")
         if values is None:
             problems.append(f"{fname}: {w}.values: required key missing")
@@ -416,6 +440,11 @@ def load_study(path):
         if kind == "engine" and lengine is not None:
             problems.append(f"{fname}: {w}.engine: not for an engine ladder (its values are the "
                             "engines)")
+        if kind == "precision" and (lengine or engine) == "cpu":
+            for j, v in enumerate(values):
+                why = cpu_precision_problem(v) if v in PRECISIONS else None
+                if why:
+                    problems.append(f"{fname}: {w}.values[{j}]: ladder '{lname}': {why}")
         lover = _check_overrides(ld.get("overrides"), f"{w}.overrides", problems, fname)
         if key is not None and key in lover:
             problems.append(f"{fname}: {w}.overrides.{key}: the ladder itself sets this key")
@@ -522,4 +551,5 @@ def load_study(path):
                  quantities=list(quantities), body=body, overrides=overrides, ladders=ladders,
                  reference_ladder=ref_ladder, reference_at=ref_at, expectations=expectations,
                  safety_factor=float(fs), timeout_s=timeout, bed_snap=bed_snap,
-                 bed_snap_tolerance=float(snap_tol), reference_method=ref_method)
+                 bed_snap_tolerance=float(snap_tol), reference_method=ref_method,
+                 precision=precision)

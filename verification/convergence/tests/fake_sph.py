@@ -6,7 +6,10 @@ follow known laws of the scene's settings:
   max penetration depth d = (0.02 - 50 dp^2) k_kernel
   (k_kernel: hyperbolic 1, cubic_spline 1.02, wendland_c2 0.98; bed-size effect 1 + 0.01/x)
 
-so that the spacing ladder converges at order 1 (force) and 2 (depth) to 1000 N and 0.02 m.
+so that the spacing ladder converges at order 1 (force) and 2 (depth) to 1000 N and 0.02 m;
+a GPU run in float64 (`--precision float64`) gives F (1 - 1e-4), so that a precision ladder has
+a known change. `--precision` as sph takes it: float32 (the GPU default) or float64; float32
+with `--engine cpu` exits 2 like sph (the CPU engine is float64 only).
 Environment: FAKE_SPH_CALLS (a file; one line per run), FAKE_SPH_FAIL (a scene-name substring
 that fails), FAKE_SPH_INVALID (a scene-name substring that `validate` rejects),
 FAKE_SPH_INTERRUPT (a scene-name substring that stops with INTERRUPTED and a checkpoint, exit
@@ -64,6 +67,12 @@ def main(argv):
         return 0
     out = argv[argv.index("-o") + 1]
     engine = argv[argv.index("--engine") + 1]
+    precision = argv[argv.index("--precision") + 1] if "--precision" in argv else None
+    if engine == "cpu" and precision == "float32":
+        print("sph: --precision float32: the CPU engine computes in float64 only", file=sys.stderr)
+        return 2
+    precision = precision or ("float64" if engine == "cpu" else "float32")
+    engine = f"{engine} {precision}"
     if os.path.isdir(out) and os.listdir(out):
         print(f"sph: {out}: not empty", file=sys.stderr)
         return 2
@@ -96,9 +105,12 @@ def main(argv):
     return 0
 
 
-def finish(out, resolved, name, scene_path, engine):
+def finish(out, resolved, name, scene_path, engine_and_precision):
+    engine, precision = engine_and_precision.split()
     num = resolved["numerics"]
     force, depth = laws(resolved)
+    if engine != "cpu" and precision == "float64":
+        force *= 1.0 - 1e-4
     dp = num["particle_spacing_m"]
     end = resolved["run"]["end_time_s"]
     with open(os.path.join(out, "timeseries.csv"), "w") as f:
@@ -119,7 +131,7 @@ def finish(out, resolved, name, scene_path, engine):
         "build": {"git_commit": "fakecommit01", "hostname": "fakehost", "compiler": "fake",
                   "build_type": "Release", "version": "0.0"},
         "engine": {"name": "cpu-reference" if engine == "cpu" else "gpu",
-                   "precision": "float64" if engine == "cpu" else "float32",
+                   "precision": precision,
                    "device": "fake device", "selection": engine},
         "particles": {"total": particles, "soil": particles},
         "performance": {"wall_seconds": wall, "particle_steps_per_second": particles * steps / wall},
