@@ -16,6 +16,14 @@ from . import richardson, runner, studyfile, yamlio
 
 # Warn when the time of a maximum is this close to the end of the run (it may lie beyond it).
 END_OF_RUN_FRACTION = 0.98
+# Warn when the body still pushes on the soil at the end of the run: |F| in the last time-series
+# row above this fraction of the peak axial force. A maximum of the penetration reached well
+# before the end passes the 2 % rule above, yet while the soil still pushes back the body may
+# sink further (a second maximum after a rebound): only a run that ends out of contact has
+# its maxima for certain. A body that flew clear has F = 0 to round-off, far below 1e-3 of the
+# peak; one resting on the soil carries its weight (m g: about 1 % of the peak in the paper's
+# case 2) and counts as in contact.
+END_CONTACT_FRACTION = 1e-3
 _TIME_OF = {"peak_axial_force_n": "peak_axial_force_time_s",
             "max_penetration_depth_m": "max_penetration_depth_time_s",
             "max_displacement_from_start_m": "max_penetration_depth_time_s"}
@@ -55,6 +63,9 @@ def collect_run(run, study, state=None):
                 row["warnings"].append(f"{q}: reached at t = {body[tkey]:.6g} s, at the end of "
                                        f"the run ({end_time:.6g} s): the maximum may lie beyond "
                                        "it (extend run.end_time_s)")
+    contact = contact_at_end_warning(run.run_dir, body.get("name"), body.get("peak_axial_force_n"))
+    if contact:
+        row["warnings"].append(contact)
     resolved = {}
     try:
         rdoc = yamlio.load_file(os.path.join(run.run_dir, "scene.resolved.yaml"))
@@ -96,6 +107,30 @@ def collect_run(run, study, state=None):
         "smoothing_length_m": (s.get("derived") or {}).get("smoothing_length_m"),
     })
     return row
+
+
+def contact_at_end_warning(run_dir, body_name, peak_force):
+    """The warning for a body still in contact in the last row of timeseries.csv (see
+    END_CONTACT_FRACTION), else None; None too when the file or its columns are missing (the
+    check is then not made: it is no reason to drop a run)."""
+    column = f"{body_name}_axial_force_n"
+    try:
+        series = read_timeseries(run_dir, ["time_s", column])
+    except (OSError, StopIteration, ValueError, csv.Error):
+        return None
+    forces, times = series.get(column), series.get("time_s")
+    if not forces or not times:
+        return None
+    f_end, t_end = forces[-1], times[-1]
+    if isinstance(peak_force, (int, float)) and math.isfinite(peak_force):
+        peak = abs(peak_force)
+    else:
+        peak = max((abs(f) for f in forces if math.isfinite(f)), default=0.0)
+    if not (math.isfinite(f_end) and math.isfinite(t_end)) or \
+            abs(f_end) <= END_CONTACT_FRACTION * peak:
+        return None
+    return (f"still in contact at the end of the run (F = {f_end:.4g} N at t = {t_end:.6g} s): "
+            "a later maximum of the penetration is possible (extend run.end_time_s)")
 
 
 def read_timeseries(run_dir, columns):
