@@ -14,7 +14,7 @@ description: >-
   depth to the bed size (paper Fig. 5a).
 base_scene: data/scenes/paper/footpad-case2-v4-m1.5.yaml
 engine: gpu
-output_root: runs/convergence-bed-size-paper
+output_root: runs/convergence-paper-case2   # shared: its 0.6 x 0.6 x 0.35 m bed is convergence-spacing-paper's dp-4mm
 quantities: [peak_axial_force_n, max_penetration_depth_m]
 overrides:
   numerics.particle_spacing_m: 0.004

@@ -5,7 +5,7 @@
 #   /usr/bin/python3 verification/convergence/converge.py cheapest data/studies/convergence-spacing-paper.yaml --tolerance 0.05
 # Run length (chosen): 0.05 s of the scene's 0.15 s. The studied quantities are the peak axial
 # force and the maximum penetration depth, not the final depth: in the 0.15 s runs at dp = 8,
-# 5.66 and 4 mm (commit 1845b25, verification/convergence/results/convergence-spacing-paper/)
+# 5.66 and 4 mm (commit 1845b25; git show f55c61d:verification/convergence/results/convergence-spacing-paper/)
 # the peak force comes at 3 ms, the maximum depth at 13 ms, and the pad leaves the soil by 25 ms,
 # rebounding at up to 0.8 m/s; in free flight it cannot come back down before 2 x 0.8/9.81 =
 # 0.16 s, so nothing after 0.05 s can change either maximum. The analysis flags a run whose body
@@ -22,8 +22,9 @@ name: convergence-spacing-paper
 description: >-
   Paper case 2 (1.5 kg, 4 m/s) at dp = 8, 5.66, 4, 2.83 and 2 mm on the paper's bed: observed
   order, Richardson extrapolation and GCI of the peak axial force and the maximum penetration
-  depth; a CFL ladder (0.2, 0.1, 0.05 at dp = 4 mm) and the CPU float64 engine against the GPU
-  float32 one (dp = 8 mm) for the run-time/error Pareto front.
+  depth; a CFL ladder (0.2, 0.1, 0.05 at dp = 4 mm), the CPU float64 engine against the GPU
+  float32 one (dp = 8 mm) and the GPU engine in float64 against float32 (dp = 4 mm) for the
+  run-time/error Pareto front.
 base_scene: data/scenes/paper/footpad-case2-v4-m1.5.yaml
 engine: gpu
 output_root: runs/convergence-paper-case2
@@ -49,5 +50,11 @@ ladders:
     reference: cpu
     overrides:
       numerics.particle_spacing_m: 0.008
+  - name: precision
+    kind: precision
+    description: The GPU engine in float64 against float32 at dp = 4 mm (about 1 min on one GPU).
+    values: [float32, float64]
+    overrides:
+      numerics.particle_spacing_m: 0.004
 reference:
   ladder: spacing

@@ -20,9 +20,12 @@ class PaperStudies(unittest.TestCase):
         s, p = load("convergence-spacing-paper.yaml")
         self.assertEqual(list(p.runs), ["dp-8mm", "dp-5.65685mm", "dp-4mm", "dp-2.82843mm",
                                         "dp-2mm", "dp-4mm_cfl-0.1", "dp-4mm_cfl-0.05",
-                                        "dp-8mm_engine-cpu"])
-        # dp = 4 mm at CFL 0.2 is one run shared by the spacing and the CFL ladder
+                                        "dp-8mm_engine-cpu", "dp-4mm_precision-float64"])
+        # dp = 4 mm at CFL 0.2 in float32 is one run shared by the spacing, CFL and precision
+        # ladders
         self.assertIs(p.levels["cfl"][0].run, p.runs["dp-4mm"])
+        self.assertIs(p.levels["precision"][0].run, p.runs["dp-4mm"])
+        self.assertEqual(p.runs["dp-4mm_precision-float64"].precision, "float64")
         self.assertIs(p.levels["engine"][0].run, p.runs["dp-8mm"])
         self.assertEqual(p.runs["dp-8mm_engine-cpu"].engine, "cpu")
         self.assertEqual(p.runs["dp-8mm"].engine, "gpu")
@@ -66,6 +69,12 @@ class PaperStudies(unittest.TestCase):
         for run in p.runs.values():
             self.assertEqual(run.dp, 0.004)
         self.assertEqual(p.levels["depth"][1].run.bed_snapped, [0.6, 0.6, 0.252])
+        # the 0.6 x 0.6 x 0.35 m bed is the spacing study's dp = 4 mm run (one output root)
+        _, sp = load("convergence-spacing-paper.yaml")
+        shared = p.levels["width"][2].run
+        self.assertEqual(shared.label, "dp-4mm")
+        self.assertEqual(shared.run_dir, sp.runs["dp-4mm"].run_dir)
+        self.assertEqual(shared.scene_doc, sp.runs["dp-4mm"].scene_doc)
 
     def test_scene_text_reads_back(self):
         for name in ("convergence-spacing-paper.yaml", "convergence-ci.yaml",
