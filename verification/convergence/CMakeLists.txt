@@ -20,7 +20,8 @@ endif()
 
 set(_sph_convergence_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1"
     "SPH_EXECUTABLE=$<TARGET_FILE:sph>")
-foreach(module richardson pareto yamlio studyfile plan pipeline shipped precision collect_run)
+foreach(module richardson pareto yamlio studyfile plan pipeline shipped precision collect_run
+               contact)
   add_test(NAME convergence_${module}
            COMMAND "${SPH_CONVERGENCE_PYTHON}" -B -m unittest -v tests.test_${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
