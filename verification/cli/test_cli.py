@@ -8,25 +8,13 @@ directory is refused. Prints 'N passed, N failed' and exits nonzero on any failu
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
+from cli_checks import Program, check, finish
+
 sph, root = sys.argv[1], sys.argv[2]
-passed, failed = 0, 0
-
-
-def check(condition, what):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run([sph, *args], capture_output=True, text=True, timeout=600)
+run = Program(sph).run
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -73,5 +61,4 @@ for sub in ["run", "validate"]:
     r = run(sub, "--help")
     check(r.returncode == 0 and "Usage" in r.stdout, sub + " --help")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -15,44 +15,17 @@ With a usable GPU, also `--engine gpu` (float32) and `--engine gpu --precision f
 summary.json must say so (skipped where `--engine gpu` exits 3: no GPU).
 Standard library only. Prints 'N passed, N failed' and exits nonzero on any failure.
 """
-import json
 import os
 import signal
-import subprocess
 import sys
 import tempfile
-import time
+
+from cli_checks import Program, check, finish, summary, wait_for_checkpoint_after
 
 sph, root = sys.argv[1], sys.argv[2]
-passed, failed = 0, 0
+program = Program(sph)
+run = program.run
 TINY = os.path.join(root, "data/scenes/tiny/footpad-impact.yaml")
-
-
-def check(condition, what):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-    return condition
-
-
-def run(*args, timeout=600):
-    return subprocess.run([sph, *args], capture_output=True, text=True, timeout=timeout)
-
-
-def summary(run_dir):
-    with open(os.path.join(run_dir, "summary.json")) as f:
-        return json.load(f)
-
-
-def has_checkpoint(run_dir):
-    try:
-        return any(n.startswith("checkpoint_") and n.endswith(".h5")
-                   for n in os.listdir(os.path.join(run_dir, "checkpoints")))
-    except OSError:
-        return False
 
 
 def refused_as_cpu_float32(r, out, what):
@@ -108,11 +81,8 @@ with tempfile.TemporaryDirectory() as tmp:
     with open(scene, "w") as f:
         f.write(text.rstrip() + "\n  checkpoint_every_steps: 4\n")
     d = os.path.join(tmp, "interrupted")
-    proc = subprocess.Popen([sph, "run", scene, "-o", d, "--engine", "cpu", "-q"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    end = time.time() + 120
-    while time.time() < end and proc.poll() is None and not has_checkpoint(d):
-        time.sleep(0.02)
+    proc = program.start("run", scene, "-o", d, "--engine", "cpu", "-q")
+    wait_for_checkpoint_after(d, proc, -1)
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=300)
@@ -130,5 +100,4 @@ with tempfile.TemporaryDirectory() as tmp:
                  r.stderr[-500:]):
             check(summary(d)["engine"]["precision"] == "float64", "the continued run's summary says float64")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

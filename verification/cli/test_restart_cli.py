@@ -25,54 +25,18 @@ import os
 import random
 import shutil
 import signal
-import subprocess
 import sys
 import tempfile
 import time
 
+from cli_checks import Program, check, checkpoint_steps, finish, wait_for_checkpoint_after
+
 sph, root = sys.argv[1], sys.argv[2]
-passed, failed = 0, 0
+program = Program(sph)
+run, start = program.run, program.start
 seed = int(os.environ.get("SPH_TEST_SEED", str(random.randrange(1 << 30))))
 rng = random.Random(seed)
 print("kill moments from seed", seed, "(SPH_TEST_SEED to repeat)")
-
-
-def check(condition, what):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print("FAIL:", what)
-    return condition
-
-
-def run(*args, timeout=600):
-    return subprocess.run([sph, *args], capture_output=True, text=True, timeout=timeout)
-
-
-def start(*args):
-    return subprocess.Popen([sph, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def checkpoint_steps(run_dir):
-    try:
-        names = os.listdir(os.path.join(run_dir, "checkpoints"))
-    except OSError:
-        return []
-    return sorted(int(n[len("checkpoint_"):-3]) for n in names if n.startswith("checkpoint_") and n.endswith(".h5"))
-
-
-def wait_for_checkpoint_after(run_dir, proc, step, timeout=120):
-    """Waits until a checkpoint beyond `step` exists; False if the run ended first."""
-    end = time.time() + timeout
-    while time.time() < end:
-        if any(s > step for s in checkpoint_steps(run_dir)):
-            return True
-        if proc.poll() is not None:
-            return False
-        time.sleep(0.02)
-    return False
 
 
 def series(run_dir):
@@ -257,5 +221,4 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("run", "--restart", u, "-q")
     check(r.returncode == 2 and "failed" in r.stderr, "a failed run: refused: " + r.stderr[-300:])
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()
