@@ -1,6 +1,6 @@
-# Python interpreters for the tests of the Python tools under verification/ (convergence,
-# stability): one check, so that every tool skips its tests the same way, with the same
-# message, when its interpreter is missing or lacks a module.
+# Python interpreters for the tests of the Python tools (verification/convergence and
+# stability; validation/analysis, report and study): one check, so that every tool skips its
+# tests the same way, with the same message, when its interpreter is missing or lacks a module.
 include_guard(GLOBAL)
 
 # sph_python_has_modules(<result-var> WHO <folder> PYTHON_VARIABLE <cache variable>

@@ -20,26 +20,9 @@ if(NOT SPH_BUILD_TESTS)
   return()
 endif()
 
-set(_sph_analysis_ok FALSE)
-if(SPH_ANALYSIS_PYTHON AND EXISTS "${SPH_ANALYSIS_PYTHON}")
-  execute_process(
-    COMMAND "${SPH_ANALYSIS_PYTHON}" -c "import numpy, h5py, matplotlib, yaml"
-    RESULT_VARIABLE _sph_analysis_import_rc
-    OUTPUT_QUIET ERROR_VARIABLE _sph_analysis_import_err)
-  if(_sph_analysis_import_rc EQUAL 0)
-    set(_sph_analysis_ok TRUE)
-  else()
-    string(STRIP "${_sph_analysis_import_err}" _sph_analysis_import_err)
-    string(REGEX REPLACE ".*\n" "" _sph_analysis_import_err "${_sph_analysis_import_err}")
-    message(STATUS "validation/analysis: no analysis tests: ${SPH_ANALYSIS_PYTHON} cannot import "
-                   "numpy, h5py and matplotlib (${_sph_analysis_import_err}); set "
-                   "SPH_ANALYSIS_PYTHON to an interpreter that can (Debian: python3-numpy "
-                   "python3-h5py python3-matplotlib)")
-  endif()
-else()
-  message(STATUS "validation/analysis: no analysis tests: no Python 3 interpreter "
-                 "(SPH_ANALYSIS_PYTHON='${SPH_ANALYSIS_PYTHON}')")
-endif()
+include(${PROJECT_SOURCE_DIR}/cmake/SphPythonChecks.cmake)
+sph_python_has_modules(_sph_analysis_ok WHO validation/analysis PYTHON_VARIABLE SPH_ANALYSIS_PYTHON
+                       MODULES numpy h5py matplotlib yaml)
 if(NOT _sph_analysis_ok)
   return()
 endif()

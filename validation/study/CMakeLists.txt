@@ -5,15 +5,10 @@
 if(NOT SPH_BUILD_TESTS)
   return()
 endif()
-if(NOT SPH_ANALYSIS_PYTHON OR NOT EXISTS "${SPH_ANALYSIS_PYTHON}")
-  message(STATUS "validation/study: no study tests: no Python 3 interpreter (SPH_ANALYSIS_PYTHON)")
-  return()
-endif()
-execute_process(COMMAND "${SPH_ANALYSIS_PYTHON}" -c "import numpy, h5py, matplotlib, yaml"
-                RESULT_VARIABLE _sph_study_import_rc OUTPUT_QUIET ERROR_QUIET)
-if(NOT _sph_study_import_rc EQUAL 0)
-  message(STATUS "validation/study: no study tests: ${SPH_ANALYSIS_PYTHON} cannot import numpy, "
-                 "h5py, matplotlib and yaml (python3-yaml)")
+include(${PROJECT_SOURCE_DIR}/cmake/SphPythonChecks.cmake)
+sph_python_has_modules(_sph_study_python_ok WHO validation/study PYTHON_VARIABLE SPH_ANALYSIS_PYTHON
+                       MODULES numpy h5py matplotlib yaml)
+if(NOT _sph_study_python_ok)
   return()
 endif()
 
