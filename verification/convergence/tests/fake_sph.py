@@ -17,12 +17,23 @@ status 4, as SIGINT does); `run --restart DIR` continues such a run to the end.
 """
 import json
 import os
+import stat
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from sph_convergence import yamlio  # noqa: E402
 
 KERNEL = {"hyperbolic": 1.0, "cubic_spline": 1.02, "wendland_c2": 0.98}
+
+
+def write_executable(directory):
+    """An executable `sph` in `directory` that runs this stand-in with this interpreter (what a
+    test passes as --sph); its path."""
+    path = os.path.join(directory, "sph")
+    with open(path, "w") as f:
+        f.write(f"#!/bin/sh\nexec '{sys.executable}' '{os.path.abspath(__file__)}' \"$@\"\n")
+    os.chmod(path, os.stat(path).st_mode | stat.S_IEXEC)
+    return path
 
 
 def laws(scene):

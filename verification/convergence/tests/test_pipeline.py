@@ -5,17 +5,16 @@ figures, the Pareto front with provenance, the cheapest-run query, the expectati
 import json
 import os
 import shutil
-import stat
 import subprocess
 import sys
 import tempfile
 import unittest
 
 from tests import _paths
+from tests import fake_sph
 
 CONVERGE = os.path.join(_paths.PACKAGE_DIR, "converge.py")
 PARETO = os.path.join(_paths.PACKAGE_DIR, "pareto.py")
-FAKE = os.path.join(_paths.HERE, "fake_sph.py")
 BASE = os.path.join(_paths.REPO_ROOT, "data", "scenes", "tiny", "footpad-impact.yaml")
 
 STUDY = """\
@@ -76,10 +75,7 @@ class Pipeline(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="conv-pipeline-")
         self.addCleanup(shutil.rmtree, self.tmp, True)
-        self.sph = os.path.join(self.tmp, "sph")
-        with open(self.sph, "w") as f:
-            f.write(f"#!/bin/sh\nexec '{sys.executable}' '{FAKE}' \"$@\"\n")
-        os.chmod(self.sph, os.stat(self.sph).st_mode | stat.S_IEXEC)
+        self.sph = fake_sph.write_executable(self.tmp)
         self.calls = os.path.join(self.tmp, "calls.txt")
         self.study = self.write_study(0.9, 1.1)
 

@@ -6,18 +6,17 @@ import csv
 import json
 import os
 import shutil
-import stat
 import subprocess
 import sys
 import tempfile
 import unittest
 
 from tests import _paths
+from tests import fake_sph
 from sph_convergence import plan as planmod
 from sph_convergence import runner, studyfile
 
 CONVERGE = os.path.join(_paths.PACKAGE_DIR, "converge.py")
-FAKE = os.path.join(_paths.HERE, "fake_sph.py")
 BASE = os.path.join(_paths.REPO_ROOT, "data", "scenes", "tiny", "footpad-impact.yaml")
 
 # A spacing ladder and a precision ladder at its coarsest level on the GPU, and the engine
@@ -208,10 +207,7 @@ class Stale(Base):
 
 class Pipeline(Base):
     def test_precision_ladder_end_to_end(self):
-        sph = os.path.join(self.tmp, "sph")
-        with open(sph, "w") as f:
-            f.write(f"#!/bin/sh\nexec '{sys.executable}' '{FAKE}' \"$@\"\n")
-        os.chmod(sph, os.stat(sph).st_mode | stat.S_IEXEC)
+        sph = fake_sph.write_executable(self.tmp)
         study = self.write()
         r = subprocess.run([sys.executable, CONVERGE, study, "--sph", sph, "--no-plots"],
                            capture_output=True, text=True, cwd=self.tmp,
