@@ -1,7 +1,8 @@
 # Bed-size sensitivity of the paper's case 2 (the paper's Fig. 5a: soil sizes up to
 # 0.7 x 0.7 x 0.35 m, "nearly identical" at 0.6 x 0.6 x 0.35 and 0.7 x 0.7 x 0.35), on the GPU:
 # widths 0.4 - 0.7 m at the paper's depth 0.35 m, and depths 0.2 - 0.35 m at the paper's width
-# 0.6 m, at dp = 4 mm (chosen: GPU-feasible, about 15 - 40 s per 0.05 s run on one H100, 7 runs; the
+# 0.6 m, at dp = 4 mm (chosen: GPU-feasible; 0.05 s runs of 14 s and 21 s measured on one H200 for the
+# 0.4 and 0.5 m widths, the 0.6 m bed 29 s, 7 runs; the
 # pad is 20.75 spacings across; dp = 4 mm is a level of convergence-spacing-paper.yaml, so the
 # bed effect can be set against the spacing error there). 0.25 and 0.35 m are not whole numbers
 # of 4 mm: they run as 0.252 and 0.352 m (bed_snap: nearest, recorded per run).

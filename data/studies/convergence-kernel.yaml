@@ -1,8 +1,8 @@
 # Kernel: the paper's hyperbolic kernel (Eq. 17, the default), the cubic spline and Wendland C2
 # (SPEC.md §1) for the paper's case 2, each at dp = 8, 5.66 and 4 mm, on the GPU: the value per
 # kernel at each spacing (against the hyperbolic kernel) and per kernel an observed order and
-# extrapolation over the three spacings. h/dp = 1.7 for all three (the scene default). About
-# 1.5 min on one H100 (9 runs of 0.05 s, the three hyperbolic ones shared with
+# extrapolation over the three spacings. h/dp = 1.7 for all three (the scene default). 86 s
+# measured on one H200 for the 6 runs not shared (9 runs of 0.05 s, the three hyperbolic ones shared with
 # convergence-spacing-paper.yaml, whose header says why 0.05 s of the scene's 0.15 s is enough).
 #   /usr/bin/python3 verification/convergence/converge.py data/studies/convergence-kernel.yaml
 name: convergence-kernel

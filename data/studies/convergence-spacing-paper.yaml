@@ -10,10 +10,10 @@
 # rebounding at up to 0.8 m/s; in free flight it cannot come back down before 2 x 0.8/9.81 =
 # 0.16 s, so nothing after 0.05 s can change either maximum. The analysis flags a run whose body
 # is still in contact at its end (then extend run.end_time_s).
-# Cost on one H100 (the 0.15 s runs' 6.9, 22.5 and 82.5 s over three; particle-steps growing as
-# dp^-4 below 4 mm): 8 mm 2.3 s, 5.66 mm 7.5 s, 4 mm 28 s, 2.83 mm about 2 min, 2 mm about 7 min;
-# CFL ladder at dp = 4 mm about 3 min; the CPU run of the engine ladder (dp = 8 mm, about 4e8
-# particle-steps) about 20 min on 2 cores. One ladder alone: --ladder spacing.
+# Cost measured on one H200 (verification/convergence/results/convergence-paper-case2/): 8 mm
+# 2.5 s, 5.66 mm 8.0 s, 4 mm 28.8 s, 2.83 mm 109 s, 2 mm 424 s; the CFL ladder's two extra runs
+# 166 s; the CPU run of the engine ladder (dp = 8 mm, 3.8e8 particle-steps) 2011 s on 2 cores;
+# the precision ladder's float64 run not yet measured. One ladder alone: --ladder spacing.
 # The bed 0.35 m is not a whole number of 8, 5.66 or 2.83 mm spacings: each level's bed is
 # rounded to whole spacings (bed_snap: nearest; at most 0.6 %, recorded per run).
 # Output root shared with convergence-hdp.yaml and convergence-kernel.yaml: their dp = 8, 5.66
