@@ -1,11 +1,11 @@
 # Bed-size sensitivity of the paper's case 2 (the paper's Fig. 5a: soil sizes up to
 # 0.7 x 0.7 x 0.35 m, "nearly identical" at 0.6 x 0.6 x 0.35 and 0.7 x 0.7 x 0.35), on the GPU:
 # widths 0.4 - 0.7 m at the paper's depth 0.35 m, and depths 0.2 - 0.35 m at the paper's width
-# 0.6 m, at dp = 4 mm (chosen: GPU-feasible; 0.05 s runs of 14 s and 21 s measured on one H200 for the
-# 0.4 and 0.5 m widths, the 0.6 m bed 29 s, 7 runs; the
-# pad is 20.75 spacings across; dp = 4 mm is a level of convergence-spacing-paper.yaml, so the
+# 0.6 m, at dp = 4 mm (chosen: GPU-feasible; 7 runs of 0.05 s, measured: 14, 21, 29 s on one
+# H200 for the 0.4, 0.5, 0.6 m widths, 38 s for 0.7 m and 17, 21, 25 s for the 0.2, 0.25, 0.3 m
+# depths on one H100; the pad is 20.75 spacings across; dp = 4 mm is a level of convergence-spacing-paper.yaml, so the
 # bed effect can be set against the spacing error there). 0.25 and 0.35 m are not whole numbers
-# of 4 mm: they run as 0.252 and 0.352 m (bed_snap: nearest, recorded per run).
+# of 4 mm: they run as 0.252 and 0.348 m (bed_snap: nearest, recorded per run).
 #   /usr/bin/python3 verification/convergence/converge.py data/studies/convergence-bed-size-paper.yaml
 # No order here (no constant ratio): the value per bed and its change against the largest bed.
 name: convergence-bed-size-paper

@@ -13,7 +13,7 @@
 # Cost measured on one H200 (verification/convergence/results/convergence-paper-case2/): 8 mm
 # 2.5 s, 5.66 mm 8.0 s, 4 mm 28.8 s, 2.83 mm 109 s, 2 mm 424 s; the CFL ladder's two extra runs
 # 166 s; the CPU run of the engine ladder (dp = 8 mm, 3.8e8 particle-steps) 2011 s on 2 cores;
-# the precision ladder's float64 run not yet measured. One ladder alone: --ladder spacing.
+# the precision ladder's float64 run (4 mm) 67 s on one H100. One ladder alone: --ladder spacing.
 # The bed 0.35 m is not a whole number of 8, 5.66 or 2.83 mm spacings: each level's bed is
 # rounded to whole spacings (bed_snap: nearest; at most 0.6 %, recorded per run).
 # Output root shared with convergence-hdp.yaml and convergence-kernel.yaml: their dp = 8, 5.66
