@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# One call on the GPU machine (the `device` tool): build, GPU tests, sanitizers, benchmarks.
+# One call on the GPU machine (the `device` tool): build, GPU tests, the program's tests with a
+# GPU part, sanitizers, benchmarks.
 #   bash scripts/gpu-check.sh [quick|full]
 # Writes logs and results under $OUT (default ./gpu-out). Prints a short table last.
 # Environment: SPH_COMMIT (the commit, for copies without .git), BENCH_FILTER (benchmark regex),
@@ -28,6 +29,10 @@ awk "/Compiling entry function/ {f=\$4} /spill stores/ {sp=\$0} /Used [0-9]+ reg
 if [[ "$mode" == full ]]; then
   (cd build-gpu && ctest -L '^unit$' -j 8 > "$OUT/ctest-unit.log" 2>&1); log "unit tests: $(grep -E 'tests passed' "$OUT/ctest-unit.log")"
 fi
+# The program's tests with a GPU part (`--engine gpu`, `--precision`): labelled verification,
+# so not in the two runs above; SPH_REQUIRE_GPU=1 turns a GPU part that skips into a failure.
+(cd build-gpu && SPH_REQUIRE_GPU=1 ctest -R '^cli_(end_to_end|precision|restart)$' -j 3 --output-on-failure > "$OUT/ctest-cli.log" 2>&1)
+log "cli tests with their GPU parts: $(grep -E 'tests passed|tests failed' "$OUT/ctest-cli.log")"
 rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny --engine gpu -q > "$OUT/run-tiny-gpu.log" 2>&1; log "tiny run (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-tiny-gpu.log")"
 rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"
 # GPU ranks (issue 6): sph-mpi --engine gpu, 2 and 3 MPI ranks sharing this GPU, on the tiny

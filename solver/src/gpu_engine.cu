@@ -472,15 +472,24 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
 }
 
 template <class Real>
-void GpuEngineT<Real>::copy_particles(ParticleSet& out) {
-  std::vector<std::uint32_t> tags(n_);
-  std::vector<std::int32_t> ids(n_);
-  tag_.download(tags.data(), n_);
-  id_.download(ids.data(), n_);
-  std::vector<std::size_t> at;  // the owned particles (all of them without a domain)
-  at.reserve(n_);
+typename GpuEngineT<Real>::OwnedParticles GpuEngineT<Real>::download_owned() const {
+  OwnedParticles owned;
+  owned.tag.resize(n_);
+  owned.id.resize(n_);
+  tag_.download(owned.tag.data(), n_);
+  id_.download(owned.id.data(), n_);
+  owned.at.reserve(n_);
   for (std::size_t i = 0; i < n_; ++i)
-    if (!tag_is_ghost(tags[i])) at.push_back(i);
+    if (!tag_is_ghost(owned.tag[i])) owned.at.push_back(i);
+  return owned;
+}
+
+template <class Real>
+void GpuEngineT<Real>::copy_particles(ParticleSet& out) {
+  const OwnedParticles owned = download_owned();
+  const std::vector<std::uint32_t>& tags = owned.tag;
+  const std::vector<std::int32_t>& ids = owned.id;
+  const std::vector<std::size_t>& at = owned.at;
   std::vector<Real4<Real>> x(n_), low(n_), v(n_), sa(n_), sb(n_), ae(n_);
   position_mass_.download(x.data(), n_);
   position_low_density_next_.download(low.data(), n_);

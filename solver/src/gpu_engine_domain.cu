@@ -43,14 +43,8 @@ void GpuEngineT<Real>::ensure_capacity(std::size_t n) {
 template <class Real>
 void GpuEngineT<Real>::redistribute() {
   // The owned particles (the ghosts of the last sort are dropped: redistribute rebuilds them).
-  std::vector<std::uint32_t> tags(n_);
-  std::vector<std::int32_t> ids(n_);
-  tag_.download(tags.data(), n_);
-  id_.download(ids.data(), n_);
-  std::vector<std::size_t> at;
-  at.reserve(n_);
-  for (std::size_t i = 0; i < n_; ++i)
-    if (!tag_is_ghost(tags[i])) at.push_back(i);
+  const OwnedParticles owned = download_owned();
+  const std::vector<std::size_t>& at = owned.at;
   GpuHostParticles<Real> host;
   host.resize_particles(at.size(), at.size());
   host.search_radius_m = search_radius_;
@@ -68,8 +62,8 @@ void GpuEngineT<Real>::redistribute() {
     for (std::size_t k = 0; k < at.size(); ++k) std::memcpy(to[k].data(), &device_order[at[k]], sizeof(Real4<Real>));
   });
   for (std::size_t k = 0; k < at.size(); ++k) {
-    host.tag[k] = tags[at[k]];
-    host.id[k] = ids[at[k]];
+    host.tag[k] = owned.tag[at[k]];
+    host.id[k] = owned.id[at[k]];
   }
 
   options_.domain->redistribute(host);

@@ -54,43 +54,42 @@ void GpuEngineT<Real>::save_state(EngineState& out) {
   if (decomposed()) options_.domain->gather_state(local, out.data);
 }
 
+namespace {
+/// The entries of `all` at the device indices `at`, in that order.
+template <class T>
+std::vector<T> gather_at(const std::vector<T>& all, const std::vector<std::size_t>& at) {
+  std::vector<T> out(at.size());
+  for (std::size_t k = 0; k < at.size(); ++k) out[k] = all[at[k]];
+  return out;
+}
+}  // namespace
+
 template <class Real>
 void GpuEngineT<Real>::save_particles(StateRecord& r) {
-  std::vector<std::uint32_t> tags(n_);
-  tag_.download(tags.data(), n_);
+  const OwnedParticles owned = download_owned();
   if (!decomposed()) {
     std::vector<Real4<Real>> h(n_);
     for (auto [name, buffer] : fields4()) {
       buffer->download(h.data(), n_);
       r.set_array(name, reinterpret_cast<const Real*>(h.data()), n_, 4);
     }
-    r.set_array("tag", tags);
+    r.set_array("tag", owned.tag);
     std::vector<std::uint32_t> u(n_);
     keys_[sorted_key_buffer_].download(u.data(), n_);
     r.set_array("cell_key", u);
-    std::vector<std::int32_t> ids(n_);
-    id_.download(ids.data(), n_);
-    r.set_array("id", ids);
+    r.set_array("id", owned.id);
     for (int a = 0; a < 3; ++a) r.set_integer(std::string("cell_dims_") + "xyz"[a], dims_[a]);
     return;
   }
-  std::vector<std::size_t> at;
-  for (std::size_t i = 0; i < n_; ++i)
-    if (!tag_is_ghost(tags[i])) at.push_back(i);
-  std::vector<Real4<Real>> h(n_), owned(at.size());
+  std::vector<Real4<Real>> h(n_);
   for (auto [name, buffer] : fields4()) {
     buffer->download(h.data(), n_);
-    for (std::size_t k = 0; k < at.size(); ++k) owned[k] = h[at[k]];
-    r.set_array(name, reinterpret_cast<const Real*>(owned.data()), at.size(), 4);
+    const std::vector<Real4<Real>> owned_values = gather_at(h, owned.at);
+    r.set_array(name, reinterpret_cast<const Real*>(owned_values.data()), owned.at.size(), 4);
   }
-  std::vector<std::uint32_t> owned_tags(at.size());
-  for (std::size_t k = 0; k < at.size(); ++k) owned_tags[k] = tags[at[k]];
-  r.set_array("tag", owned_tags);
-  std::vector<std::int32_t> ids(n_), owned_ids(at.size());
-  id_.download(ids.data(), n_);
-  for (std::size_t k = 0; k < at.size(); ++k) owned_ids[k] = ids[at[k]];
-  r.set_array("id", owned_ids);
-  r.set_integer("owned_count", static_cast<std::int64_t>(at.size()));
+  r.set_array("tag", gather_at(owned.tag, owned.at));
+  r.set_array("id", gather_at(owned.id, owned.at));
+  r.set_integer("owned_count", static_cast<std::int64_t>(owned.at.size()));
 }
 
 template <class Real>

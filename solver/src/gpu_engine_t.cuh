@@ -152,6 +152,15 @@ class GpuEngineT final : public GpuEngine {
   void reduce_momentum_scalars();
   /// The particle arrays of save_state (owned ones only when decomposed) and their inverse.
   void save_particles(StateRecord& r);
+  /// Every particle's tag and id on the host, and the device positions of the owned ones (all
+  /// of them without a domain; a subdomain leaves out the ghosts of its last sort): what
+  /// copy_particles, save_particles and redistribute take from the device.
+  struct OwnedParticles {
+    std::vector<std::uint32_t> tag;  ///< device order, ghosts included
+    std::vector<std::int32_t> id;    ///< device order, ghosts included
+    std::vector<std::size_t> at;     ///< device index of each owned particle, ascending
+  };
+  OwnedParticles download_owned() const;
 
   Scene scene_;
   GpuEngineOptions options_;

@@ -20,6 +20,13 @@ def check(condition, what):
     return condition
 
 
+def gpu_required():
+    """True when the environment demands a GPU (SPH_REQUIRE_GPU=1, as scripts/gpu-check.sh sets):
+    a GPU part of a test that finds no usable GPU then fails instead of skipping, as the C++ GPU
+    tests do (verification/support/require_gpu.hpp)."""
+    return os.environ.get("SPH_REQUIRE_GPU") == "1"
+
+
 def finish():
     """Prints 'N passed, N failed' and exits, nonzero on any failure."""
     print(f"{_tally['passed']} passed, {_tally['failed']} failed")

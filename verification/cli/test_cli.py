@@ -11,7 +11,7 @@ import os
 import sys
 import tempfile
 
-from cli_checks import Program, check, finish
+from cli_checks import Program, check, finish, gpu_required
 
 sph, root = sys.argv[1], sys.argv[2]
 run = Program(sph).run
@@ -39,11 +39,18 @@ with tempfile.TemporaryDirectory() as tmp:
     r = run("run", os.path.join(root, "data/scenes/tiny/footpad-impact.yaml"), "-o", out, "--engine", "cpu", "-q")
     check(r.returncode != 0 and out in r.stderr, "existing output directory refused")
     check(os.path.exists(os.path.join(out, "summary.json")), "refused run left the earlier results alone")
-    # --engine gpu without a usable GPU fails clearly (skipped where a GPU is usable).
+    # --engine gpu without a usable GPU fails clearly (exit 3, nothing written); with one it runs
+    # the GPU engine. SPH_REQUIRE_GPU=1 makes the first case a failure.
     r = run("run", os.path.join(root, "data/scenes/tiny/footpad-impact.yaml"), "-o", os.path.join(tmp, "g"),
             "--engine", "gpu", "-q")
     if r.returncode == 3:
+        check(not gpu_required(), "SPH_REQUIRE_GPU=1 but --engine gpu found no usable GPU: " + r.stderr[-400:])
         check("gpu" in r.stderr and not os.path.exists(os.path.join(tmp, "g")), "--engine gpu explains and writes nothing")
+    elif check(r.returncode == 0, "--engine gpu with a usable GPU runs: " + r.stderr[-500:]):
+        with open(os.path.join(tmp, "g", "summary.json")) as f:
+            engine = json.load(f)["engine"]
+        check(engine["name"] == "gpu" and engine["precision"] == "float32",
+              f"--engine gpu: summary.json names the GPU engine in float32: {engine}")
 
 broken = os.path.join(root, "data/scenes/broken")
 for name in sorted(os.listdir(broken)):

@@ -12,7 +12,8 @@ asked (app/main.cpp). Checked here, without a GPU:
   - `--restart DIR --precision float32` for a float64 (CPU) checkpoint: exit status 2, the
     directory left INTERRUPTED; `--restart DIR --precision float64`: continues to the end.
 With a usable GPU, also `--engine gpu` (float32) and `--engine gpu --precision float64`, whose
-summary.json must say so (skipped where `--engine gpu` exits 3: no GPU).
+summary.json must say so (skipped where `--engine gpu` exits 3: no GPU; a failure instead when
+SPH_REQUIRE_GPU=1).
 Standard library only. Prints 'N passed, N failed' and exits nonzero on any failure.
 """
 import os
@@ -20,7 +21,7 @@ import signal
 import sys
 import tempfile
 
-from cli_checks import Program, check, finish, summary, wait_for_checkpoint_after
+from cli_checks import Program, check, finish, gpu_required, summary, wait_for_checkpoint_after
 
 sph, root = sys.argv[1], sys.argv[2]
 program = Program(sph)
@@ -61,6 +62,7 @@ with tempfile.TemporaryDirectory() as tmp:
     gpu64 = os.path.join(tmp, "gpu-float64")
     r = run("run", TINY, "-o", gpu64, "--engine", "gpu", "--precision", "float64", "-q")
     if r.returncode == 3:
+        check(not gpu_required(), "SPH_REQUIRE_GPU=1 but --engine gpu found no usable GPU: " + r.stderr[-400:])
         print("no usable GPU: the GPU precision runs are skipped; --engine auto is the CPU engine here")
         out = os.path.join(tmp, "auto-float32")
         r = run("run", TINY, "-o", out, "--engine", "auto", "--precision", "float32", "-q")
