@@ -1,11 +1,13 @@
 // sph-mpi: `sph run` on several MPI ranks (distributed/README.md).
-//   mpirun -np N sph-mpi run SCENE [-o DIR] [--engine cpu|gpu] [--threads T] [-q]
-//                        [--rebalance-threshold X] [--rebalance-every-builds K]
-//   mpirun -np N sph-mpi run --restart DIR [SCENE] [--threads T] [-q]   (N: the ranks that wrote it)
+//   mpirun -np N sph-mpi run SCENE [-o DIR] [--engine cpu|gpu] [--precision float32|float64]
+//                        [--threads T] [-q] [--rebalance-threshold X] [--rebalance-every-builds K]
+//   mpirun -np N sph-mpi run --restart DIR [SCENE] [--precision P] [--threads T] [-q]
+//                        (N: the ranks that wrote it)
 //
 // Every rank reads the scene and generates the particles, keeps its slab and runs the CPU
 // engine on it, or the GPU engine on one of the host's GPUs (local rank mod GPUs: ranks may
-// share one); rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
+// share one), in float32 unless --precision float64 is given (the CPU engine is float64 only,
+// and a restart continues in its checkpoint's precision, as with `sph run`); rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
 // summary.json, the snapshot index), every rank its snapshot pieces. Exit status as `sph run`
 // (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input or a refused restart
 // (nothing run); 4 interrupted after a checkpoint (resumable); 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
@@ -54,6 +56,7 @@ int agree(sph::distributed::MpiRunGroup& group, int status, const std::string& m
 struct Arguments {
   std::string scene_path, output, restart;
   std::string engine;  ///< cpu or gpu; empty: cpu for a new run, the checkpoint's for --restart
+  std::string precision;  ///< float32 or float64 (CLI11 checks); empty: the engine's (the checkpoint's)
   int threads = 0;
   bool quiet = false;
   sph::distributed::DecompositionOptions decomposition;
@@ -62,16 +65,22 @@ struct Arguments {
 /// Memory of this host for the run: every rank generates the whole bed once (about 2
 /// ParticleSets of 170 bytes a particle while it takes its slab), then holds its slab and halo
 /// in the engine. Throws SceneError over budget.
-void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi, bool gpu) {
+void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi, bool gpu,
+                       sph::solver::GpuPrecision precision) {
   // A GPU rank holds its slab on the device, and a host copy of it at each sort.
   const double engine_share =
-      (gpu ? sph::solver::gpu_bytes_per_particle(sph::solver::GpuPrecision::float32)
+      (gpu ? sph::solver::gpu_bytes_per_particle(precision)
            : sph::reference::CpuEngine::bytes_per_particle(scene.numerics.smoothing_length_ratio)) /
       mpi.size() * 1.5;
   const double per_particle = (2 * 170.0 + engine_share) * mpi.local_size();
   const double memory = available_memory_bytes();
   sph::check_memory(scene, per_particle, memory > 0 ? 0.9 * memory : 1e18,
                     gpu ? "gpu ranks (host memory, per host, all its ranks)" : "cpu-reference (per host, all its ranks)");
+}
+
+/// The GPU engine's real type for --precision ("" or float32: float32; float64).
+sph::solver::GpuPrecision gpu_precision(const std::string& precision) {
+  return precision == "float64" ? sph::solver::GpuPrecision::float64 : sph::solver::GpuPrecision::float32;
 }
 
 /// CUDA devices this process can use (0 without a GPU or a GPU build).
@@ -101,7 +110,8 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   const int gpus = gpu ? usable_gpus() : 0;
   const std::string slabs = std::string(", slabs along ") + (axis == 0 ? "x" : "y") + " by particle count (sph-mpi)";
   const std::string note =
-      gpu ? "the GPU engine (float32) on " + std::to_string(mpi.size()) + " MPI ranks over " + std::to_string(gpus) +
+      gpu ? "the GPU engine (" + std::string(a.precision == "float64" ? "float64" : "float32") + ") on " +
+                std::to_string(mpi.size()) + " MPI ranks over " + std::to_string(gpus) +
                 " GPU(s) per host (" + sph::solver::gpu_description(mpi.local_rank() % std::max(gpus, 1)) +
                 "; rank r takes GPU local_rank mod GPUs)" + slabs
           : "the CPU engine on " + std::to_string(mpi.size()) + " MPI ranks x " + std::to_string(threads) +
@@ -121,6 +131,7 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
     if (gpu) {
       sph::solver::GpuEngineOptions options;
       options.device = mpi.local_rank() % std::max(gpus, 1);
+      options.precision = gpu_precision(a.precision);
       sph::distributed::DistributedGpuEngine d =
           sph::distributed::make_distributed_gpu_engine(scene, all, MPI_COMM_WORLD, options, a.decomposition);
       domain = std::move(d.domain);
@@ -264,12 +275,19 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
       throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by the " +
                                checkpoint.engine.engine + " engine; continue it with --engine " +
                                (checkpoint.engine.engine == "gpu" ? "gpu" : "cpu"));
+    // A run continues in its checkpoint's precision (the real type is part of the engine state).
+    if (!a.precision.empty() && a.precision != checkpoint.engine.precision)
+      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "' with --precision " + a.precision +
+                               ": its checkpoint was written by the " + checkpoint.engine.engine + " engine in " +
+                               checkpoint.engine.precision + ", which must continue it; leave out --precision (or give "
+                               "--precision " + checkpoint.engine.precision + ")");
+    a.precision = checkpoint.engine.precision;
     if (ints.at("ranks") != mpi.size())
       throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by " +
                                std::to_string(ints.at("ranks")) + " MPI ranks, this is " + std::to_string(mpi.size()) +
                                "; continue it with mpirun -np " + std::to_string(ints.at("ranks")) +
                                " sph-mpi run --restart " + dir);
-    check_host_memory(scene, mpi, a.engine == "gpu");
+    check_host_memory(scene, mpi, a.engine == "gpu", gpu_precision(a.precision));
   } catch (const std::exception& e) {
     status = kExitBadInput;
     message = e.what();
@@ -299,6 +317,15 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
     if (root) std::fprintf(stderr, "sph-mpi: --engine %s: allowed: cpu, gpu\n", a.engine.c_str());
     return kExitBadInput;
   }
+  // The CPU engine (a new run's default) computes in float64 only; a restart's engine and
+  // precision come from its checkpoint and are checked against it there.
+  if (a.restart.empty() && a.engine != "gpu" && a.precision == "float32") {
+    if (root)
+      std::fprintf(stderr, "sph-mpi: --precision float32: %s is the CPU reference engine, which computes in float64 "
+                   "only; allowed with it: --precision float64 (or leave --precision out); float32 is the GPU "
+                   "engine's (--engine gpu)\n", a.engine.empty() ? "the default engine (cpu)" : "--engine cpu");
+    return kExitBadInput;
+  }
   if (a.engine == "gpu" && !every_rank_has_a_gpu(mpi, group)) return kExitBadInput;
   if (!a.restart.empty()) return restart(mpi, group, a);
   if (a.scene_path.empty()) {
@@ -311,7 +338,7 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   std::string message;
   try {
     scene = sph::load_scene(a.scene_path);
-    check_host_memory(scene, mpi, a.engine == "gpu");
+    check_host_memory(scene, mpi, a.engine == "gpu", gpu_precision(a.precision));
   } catch (const sph::SceneError& e) {
     status = kExitBadInput;
     message = e.what();
@@ -349,8 +376,12 @@ int main(int argc, char** argv) {
   run_command->add_option("scene", a.scene_path, "Scene file (YAML); see data/scenes/README.md");
   run_command->add_option("-o,--output", a.output, "New output directory (default: runs/<scene>-<time>)");
   run_command->add_option("--engine", a.engine,
-                          "Engine of every rank: cpu (default) or gpu (float32; rank r takes the host's GPU local_rank "
-                          "mod GPUs, so ranks may share one)");
+                          "Engine of every rank: cpu (default) or gpu (float32 unless --precision float64; rank r takes "
+                          "the host's GPU local_rank mod GPUs, so ranks may share one)");
+  run_command->add_option("--precision", a.precision,
+                          "Real type: float32 (the GPU engine's default) or float64 (the CPU engine's only one); a "
+                          "restart continues in its checkpoint's")
+      ->check(CLI::IsMember({"float32", "float64"}));
   run_command->add_option("--threads", a.threads, "OpenMP threads per rank (default: the host's cores / its ranks)")
       ->check(CLI::Range(0, 4096));
   run_command->add_flag("-q,--quiet", a.quiet, "No progress line");
@@ -370,9 +401,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // Every rank parses the same arguments; rank 0 speaks.
-    if (mpi.rank() == 0) return app.exit(e);
-    return e.get_exit_code();
+    // Every rank parses the same arguments; rank 0 speaks. --help is 0; every bad argument is
+    // bad input (2), not CLI11's own code, as with `sph`.
+    const int code = mpi.rank() == 0 ? app.exit(e) : e.get_exit_code();
+    return code == 0 ? 0 : kExitBadInput;
   }
   try {
     return run(mpi, a);

@@ -56,3 +56,14 @@ else()
 endif()
 set_tests_properties(sph_mpi_end_to_end PROPERTIES LABELS verification TIMEOUT 900 SKIP_RETURN_CODE 77
                      ENVIRONMENT "${SPH_MPI_TEST_ENV}" PROCESSORS 2)
+# sph-mpi --engine gpu on 2 ranks sharing the GPU, float32 and --precision float64, against
+# sph run --engine gpu (label gpu: exit 77, skipped, without a GPU; a failure with SPH_REQUIRE_GPU=1).
+if(MPIEXEC_EXECUTABLE)
+  add_test(NAME sph_mpi_gpu_end_to_end
+           COMMAND ${SPH_MPI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_mpi_gpu.py ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:sph> $<TARGET_FILE:sph-mpi> ${CMAKE_SOURCE_DIR})
+else()
+  add_test(NAME sph_mpi_gpu_end_to_end COMMAND sh -c "echo 'skipped: no mpiexec found when configuring'; exit 77")
+endif()
+set_tests_properties(sph_mpi_gpu_end_to_end PROPERTIES LABELS gpu TIMEOUT 900 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "${SPH_MPI_TEST_ENV}" PROCESSORS 2)

@@ -14,8 +14,9 @@
   ranks as wrote it; others, and `sph`, are refused) to the time series, snapshots and summary
   of the uninterrupted run, bit for bit;
 - bad input (a broken scene, a missing file, an existing -o, an unknown --engine, --engine gpu
-  where no GPU is usable, --restart of a completed run) ends every rank with status 2 and one
-  message, without hanging.
+  where no GPU is usable, --precision float32 with the CPU engine, an unknown --precision,
+  --restart of a completed run) ends every rank with status 2 and one message, without hanging;
+  a restart with another precision than its checkpoint's is refused and leaves it resumable.
 
 Usage: test_sph_mpi.py MPIEXEC SPH SPH_MPI SOURCE_DIR  (exit 77: skipped, e.g. no h5py)
 """
@@ -258,6 +259,10 @@ class SphMpi(unittest.TestCase):
         r = subprocess.run([SPH, "run", "--restart", cut, "-q"], capture_output=True, text=True, timeout=TIMEOUT)
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("decomposed over 2 MPI ranks", r.stderr)
+        r = mpirun(2, "run", "--restart", cut, "--precision", "float32", rank_status_dir=tempfile.mkdtemp(dir=self.tmp))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("with --precision float32: its checkpoint was written by the cpu-reference engine in float64",
+                      r.stderr)
         self.assertTrue(os.path.exists(os.path.join(cut, "INTERRUPTED")))
         r = mpirun(2, "run", "--restart", cut, "-q", "--threads", "1")
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
@@ -303,14 +308,17 @@ class SphMpi(unittest.TestCase):
             "existing -o": ["run", SCENE, "-o", existing],
             "engine": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--engine", "tpu"],
             "gpu": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--engine", "gpu"],
+            "cpu float32": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--precision", "float32"],
+            "precision": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--precision", "float16"],
             "restart": ["run", "--restart", self.np2],
             "restart -o": ["run", "--restart", self.np2, "-o", os.path.join(self.tmp, "bad4")],
         }
         expected = {"broken scene": "did you mean 'poisson_ratio'", "missing file": "no-such.yaml", "existing -o": "not empty",
                     "engine": "allowed: cpu, gpu", "gpu": "has no usable GPU", "restart": "the run has completed",
+                    "cpu float32": "computes in float64 only", "precision": "float16",
                     "restart -o": "-o is not allowed"}
         if gpu_present():
-            del cases["gpu"]  # a GPU machine runs it (verification/gpu/test_sph_mpi_gpu.py)
+            del cases["gpu"]  # a GPU machine runs sph-mpi --engine gpu instead (scripts/gpu-check.sh)
         for what, args in cases.items():
             with self.subTest(what):
                 status_dir = tempfile.mkdtemp(dir=self.tmp)
