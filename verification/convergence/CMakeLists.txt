@@ -3,7 +3,8 @@
 #   unit: the mathematics (observed order, Richardson, GCI incl. Celik et al. 2008 Table 1,
 #         Pareto front), the YAML reader, study-file validation, plans, the pipeline with a
 #         stand-in sph, `sph validate` of every scene the shipped studies derive, the precision
-#         ladder (labels, --precision, stale runs) and the warnings of collected runs;
+#         ladder (labels, --precision, stale runs), the warnings of collected runs, and
+#         recheck.py: the committed paper-case results recomputed from their raw outputs;
 #   slow: the CI ladder data/studies/convergence-ci.yaml on the CPU engine, run from scratch,
 #         with the observed-order bands of its study file (about 15 min on two cores).
 if(NOT SPH_BUILD_TESTS)
@@ -21,7 +22,7 @@ endif()
 set(_sph_convergence_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1"
     "SPH_EXECUTABLE=$<TARGET_FILE:sph>")
 foreach(module richardson pareto yamlio studyfile plan pipeline shipped precision collect_run
-               contact)
+               contact recheck)
   add_test(NAME convergence_${module}
            COMMAND "${SPH_CONVERGENCE_PYTHON}" -B -m unittest -v tests.test_${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
