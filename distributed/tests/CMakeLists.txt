@@ -47,23 +47,20 @@ else()
   find_package(Python3 COMPONENTS Interpreter REQUIRED)
   set(SPH_MPI_TEST_PYTHON ${Python3_EXECUTABLE})
 endif()
-if(MPIEXEC_EXECUTABLE)
-  add_test(NAME sph_mpi_end_to_end
-           COMMAND ${SPH_MPI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_mpi.py ${MPIEXEC_EXECUTABLE}
-                   $<TARGET_FILE:sph> $<TARGET_FILE:sph-mpi> ${CMAKE_SOURCE_DIR})
-else()
-  add_test(NAME sph_mpi_end_to_end COMMAND sh -c "echo 'skipped: no mpiexec found when configuring'; exit 77")
-endif()
-set_tests_properties(sph_mpi_end_to_end PROPERTIES LABELS verification TIMEOUT 900 SKIP_RETURN_CODE 77
-                     ENVIRONMENT "${SPH_MPI_TEST_ENV}" PROCESSORS 2)
+# sph_add_sph_mpi_test(NAME SCRIPT LABEL): SCRIPT MPIEXEC SPH SPH_MPI SOURCE_DIR under that
+# python, 2 ranks' worth of processors; exit 77 is a skip (no mpiexec, no h5py, no GPU).
+function(sph_add_sph_mpi_test name script label)
+  if(MPIEXEC_EXECUTABLE)
+    add_test(NAME ${name}
+             COMMAND ${SPH_MPI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${MPIEXEC_EXECUTABLE}
+                     $<TARGET_FILE:sph> $<TARGET_FILE:sph-mpi> ${CMAKE_SOURCE_DIR})
+  else()
+    add_test(NAME ${name} COMMAND sh -c "echo 'skipped: no mpiexec found when configuring'; exit 77")
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 900 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "${SPH_MPI_TEST_ENV}" PROCESSORS 2)
+endfunction()
+sph_add_sph_mpi_test(sph_mpi_end_to_end test_sph_mpi.py verification)
 # sph-mpi --engine gpu on 2 ranks sharing the GPU, float32 and --precision float64, against
 # sph run --engine gpu (label gpu: exit 77, skipped, without a GPU; a failure with SPH_REQUIRE_GPU=1).
-if(MPIEXEC_EXECUTABLE)
-  add_test(NAME sph_mpi_gpu_end_to_end
-           COMMAND ${SPH_MPI_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_sph_mpi_gpu.py ${MPIEXEC_EXECUTABLE}
-                   $<TARGET_FILE:sph> $<TARGET_FILE:sph-mpi> ${CMAKE_SOURCE_DIR})
-else()
-  add_test(NAME sph_mpi_gpu_end_to_end COMMAND sh -c "echo 'skipped: no mpiexec found when configuring'; exit 77")
-endif()
-set_tests_properties(sph_mpi_gpu_end_to_end PROPERTIES LABELS gpu TIMEOUT 900 SKIP_RETURN_CODE 77
-                     ENVIRONMENT "${SPH_MPI_TEST_ENV}" PROCESSORS 2)
+sph_add_sph_mpi_test(sph_mpi_gpu_end_to_end test_sph_mpi_gpu.py gpu)
