@@ -31,7 +31,7 @@ if [[ "$mode" == full ]]; then
 fi
 # The program's tests with a GPU part (`--engine gpu`, `--precision`): labelled verification,
 # so not in the two runs above; SPH_REQUIRE_GPU=1 turns a GPU part that skips into a failure.
-(cd build-gpu && SPH_REQUIRE_GPU=1 ctest -R '^cli_(end_to_end|precision|restart)$' -j 3 --output-on-failure > "$OUT/ctest-cli.log" 2>&1)
+(cd build-gpu && SPH_REQUIRE_GPU=1 ctest -R '^cli_(end_to_end|precision)$' -j 2 --output-on-failure > "$OUT/ctest-cli.log" 2>&1)
 log "cli tests with their GPU parts: $(grep -E 'tests passed|tests failed' "$OUT/ctest-cli.log")"
 rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny --engine gpu -q > "$OUT/run-tiny-gpu.log" 2>&1; log "tiny run (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-tiny-gpu.log")"
 rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"

@@ -7,11 +7,13 @@
 // Every rank reads the scene and generates the particles, keeps its slab and runs the CPU
 // engine on it, or the GPU engine on one of the host's GPUs (local rank mod GPUs: ranks may
 // share one), in float32 unless --precision float64 is given (the CPU engine is float64 only,
-// and a restart continues in its checkpoint's precision, as with `sph run`); rank 0 writes the run directory (markers, scene.resolved.yaml, time series,
-// summary.json, the snapshot index), every rank its snapshot pieces. Exit status as `sph run`
-// (docs/OUTPUTS.md), the same on every rank: 0 done; 1 failed; 2 bad input or a refused restart
-// (nothing run); 4 interrupted after a checkpoint (resumable); 5 stopped by the watchdog. Bad input is reported once (by rank 0, naming the rank whose input
-// it was if another) and every rank exits without waiting for another.
+// and a restart continues in its checkpoint's precision, as with `sph run`). Rank 0 writes the
+// run directory (markers, scene.resolved.yaml, time series, summary.json, the snapshot index),
+// every rank its snapshot pieces. Exit status as `sph run` (docs/OUTPUTS.md), the same on every
+// rank: 0 done; 1 failed; 2 bad input or a refused restart (nothing run); 4 interrupted after a
+// checkpoint (resumable); 5 stopped by the watchdog. Bad input is reported once (by rank 0,
+// naming the rank whose input it was if another) and every rank exits without waiting for
+// another.
 
 #include <cstdio>
 #include <memory>

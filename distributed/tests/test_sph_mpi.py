@@ -259,7 +259,7 @@ class SphMpi(unittest.TestCase):
         r = subprocess.run([SPH, "run", "--restart", cut, "-q"], capture_output=True, text=True, timeout=TIMEOUT)
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("decomposed over 2 MPI ranks", r.stderr)
-        r = mpirun(2, "run", "--restart", cut, "--precision", "float32", rank_status_dir=tempfile.mkdtemp(dir=self.tmp))
+        r = mpirun(2, "run", "--restart", cut, "--precision", "float32")
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("with --precision float32: its checkpoint was written by the cpu-reference engine in float64",
                       r.stderr)

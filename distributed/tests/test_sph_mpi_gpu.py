@@ -54,6 +54,7 @@ try:
         print(f"skipped: no usable GPU ({why})")
         sys.exit(77)
     check(probe.returncode == 0, "sph run --engine gpu: " + probe.stderr[-500:])
+    # float32 as the default of sph and asked of sph-mpi; float64 asked of both.
     for precision in ("float32", "float64"):
         flag = [] if precision == "float32" else ["--precision", "float64"]
         one = os.path.join(tmp, f"one-{precision}")
@@ -62,7 +63,8 @@ try:
                            capture_output=True, text=True, timeout=TIMEOUT)
         if not check(r.returncode == 0, f"sph run --engine gpu {' '.join(flag)}: {r.stderr[-500:]}"):
             continue
-        r = subprocess.run([MPIEXEC, "-np", "2", SPH_MPI, "run", SCENE, "-o", ranks, "--engine", "gpu", "-q", *flag],
+        r = subprocess.run([MPIEXEC, "-np", "2", SPH_MPI, "run", SCENE, "-o", ranks, "--engine", "gpu", "-q",
+                            "--precision", precision],
                            env=ENV, capture_output=True, text=True, timeout=TIMEOUT)
         if not check(r.returncode == 0, f"sph-mpi on 2 ranks, {precision}: {r.stdout[-300:]} {r.stderr[-500:]}"):
             continue

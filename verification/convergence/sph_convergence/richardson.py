@@ -79,7 +79,8 @@ def _q(p, r21, r32, s):
         return math.log(math.log(r21) / math.log(r32))
     a = r21 ** p - s
     b = r32 ** p - s
-    if a <= 0.0 or b <= 0.0:
+    # For s = 1 and p < 0 both are negative (a diverging ladder): their ratio is still positive.
+    if a == 0.0 or b == 0.0 or (a > 0.0) != (b > 0.0):
         return None
     return math.log(a / b)
 

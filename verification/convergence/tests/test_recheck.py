@@ -32,6 +32,8 @@ class Formulas(unittest.TestCase):
         self.assertAlmostEqual(p, 1.53, delta=0.005)
         rp = (h[1] / h[0]) ** p
         self.assertAlmostEqual((rp * f[0] - f[1]) / (rp - 1), 6.1685, delta=0.00005)
+        # GCI_fine = 1.25 e_a21/(r21^p - 1): published 2.2 %
+        self.assertAlmostEqual(recheck.FS * abs((f[1] - f[0]) / f[0]) / (rp - 1), 0.022, delta=0.0005)
 
     def test_power_law_with_a_non_constant_ratio(self):
         h = [0.001, 0.0015, 0.0024]
@@ -39,11 +41,20 @@ class Formulas(unittest.TestCase):
         p = recheck.celik_order(f[1] - f[0], f[2] - f[1], h[1] / h[0], h[2] / h[1])
         self.assertAlmostEqual(p, 1.6, places=9)
 
+    def test_a_diverging_power_law_has_its_negative_order(self):
+        h = [1.0, 1.5, 2.4]
+        f = [x ** -0.5 for x in h]
+        self.assertEqual(recheck.classify(f[1] - f[0], f[2] - f[1]), "monotone divergence")
+        self.assertAlmostEqual(recheck.celik_order(f[1] - f[0], f[2] - f[1], 1.5, 1.6), -0.5, places=9)
+
     def test_classification(self):
         self.assertEqual(recheck.classify(-1.0, -2.0), "monotone convergence")
         self.assertEqual(recheck.classify(-2.0, -1.0), "monotone divergence")
         self.assertEqual(recheck.classify(1.0, -2.0), "oscillatory convergence")
         self.assertEqual(recheck.classify(2.0, -1.0), "oscillatory divergence")
+        self.assertEqual(recheck.classify(0.0, 0.0), recheck.CONVERGED)
+        self.assertEqual(recheck.classify(0.0, -1.0), recheck.DEGENERATE)
+        self.assertEqual(recheck.classify(-1.0, 0.0), recheck.DEGENERATE)
 
     def test_linear_fit_recovers_a_power_law(self):
         h = [0.002, 0.0028, 0.004, 0.0057]
@@ -60,6 +71,7 @@ def run_recheck(*args):
     return status, out.getvalue()
 
 
+@unittest.skipUnless(os.path.isdir(COMMITTED), "the committed paper-case results are not in this tree")
 class CommittedResults(unittest.TestCase):
     def test_the_committed_paper_case_results_agree_with_their_raw_outputs(self):
         args = [COMMITTED]
@@ -141,6 +153,58 @@ class ChangedCopies(unittest.TestCase):
         status, out = self.recheck_with(change)
         self.assertEqual(status, 1)
         self.assertIn("fit", out)
+
+    def test_a_gci_from_the_wrong_ratio_is_caught(self):
+        def change(r):
+            t = self.finest(r, "peak_axial_force_n")["triplets"][0]
+            t["gci_fine21"] = 1.25 * t["e_a21"] / (t["r32"] ** t["order"] - 1)   # r32 for r21
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn("GCI_fine", out)
+
+    def test_a_changed_divergent_order_is_caught(self):
+        def change(r):
+            self.finest(r, "peak_axial_force_n")["triplets"][1]["order"] = None
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn("triplet 1 order p", out)
+
+    def test_a_summary_that_is_not_the_finest_triplets_is_caught(self):
+        def change(r):
+            self.finest(r, "peak_axial_force_n")["order"] = 9.0
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn("summary order", out)
+
+    def test_a_triplet_of_other_levels_is_caught(self):
+        def change(r):
+            t = self.finest(r, "max_penetration_depth_m")["triplets"][1]
+            t["f"] = [v * 1.01 for v in t["f"]]
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn("triplet 1 levels", out)
+
+    def test_a_changed_reference_is_caught(self):
+        def change(r):
+            r["reference"]["peak_axial_force_n"]["value"] = 1700.0
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn("reference peak_axial_force_n", out)
+
+    def test_a_sensitivity_value_that_is_not_a_runs_is_caught(self):
+        def change(r):
+            s = r["ladders"]["engine"]["quantities"]["peak_axial_force_n"]["sensitivity"]
+            s["levels"][0]["f"] *= 1.05
+            s["levels"][0]["relative_change"] = (s["levels"][0]["f"] - s["reference_f"]) / abs(s["reference_f"])
+            s["relative_spread"] = abs(s["levels"][0]["relative_change"])
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn("is a run's", out)
+
+    def test_a_missing_summary_is_exit_status_2(self):
+        os.remove(os.path.join(self.root, "runs", "dp-4mm", "summary.json"))
+        status, out = self.recheck_with(lambda r: None)
+        self.assertEqual(status, 2)
 
     def test_a_changed_sensitivity_is_caught(self):
         def change(r):

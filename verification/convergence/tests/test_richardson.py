@@ -139,6 +139,16 @@ class Classification(unittest.TestCase):
         self.assertIsNone(t.gci_fine21)
         self.assertTrue(t.notes)
 
+    def test_monotone_divergence_with_unequal_ratios_has_its_negative_order(self):
+        # f = h^-0.5 on h = 1, 1.5, 2.4: the differences grow under refinement; Celik Eq. 3 is
+        # exact for a power law, and r21^p - 1, r32^p - 1 are both negative for p < 0.
+        hs = [1.0, 1.5, 2.4]
+        t = R.analyze_triplet(hs, [h ** -0.5 for h in hs])
+        self.assertEqual(t.convergence, R.MONOTONE_DIVERGENCE)
+        self.assertEqual(t.order_method, "root of Celik Eq. 3")
+        self.assertAlmostEqual(t.order, -0.5, places=9)
+        self.assertIsNone(t.extrapolated)
+
     def test_oscillatory_divergence(self):
         t = R.analyze_triplet([1.0, 2.0, 4.0], [1.0, 1.4, 1.2])
         self.assertEqual(t.convergence, R.OSCILLATORY_DIVERGENCE)
