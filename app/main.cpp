@@ -180,10 +180,10 @@ int command_restart(const std::string& dir, const std::string& scene_path, const
   }
   // Likewise its precision (the engine's real type is part of its state); "" = not given.
   if (!precision_choice.empty() && precision_choice != checkpoint.engine.precision) {
-    std::fprintf(stderr, "sph: cannot restart '%s' with --precision %s: its checkpoint was written by the %s engine in "
-                 "%s, which must continue it; leave out --precision (or give --precision %s)\n",
-                 dir.c_str(), precision_choice.c_str(), checkpoint.engine.engine.c_str(),
-                 checkpoint.engine.precision.c_str(), checkpoint.engine.precision.c_str());
+    std::fprintf(stderr, "%s\n",
+                 sph::restart_precision_refusal("sph", dir, precision_choice, checkpoint.engine.engine,
+                                                checkpoint.engine.precision)
+                     .c_str());
     return kExitBadInput;
   }
   std::string why_no_gpu;
@@ -232,9 +232,7 @@ int command_validate(const std::string& path) {
 
 /// The message for --precision float32 on the CPU engine (it has no float32 arithmetic).
 void print_cpu_precision_refusal(const std::string& how_chosen) {
-  std::fprintf(stderr, "sph: --precision float32: %s, which computes in float64 only; allowed with it: --precision "
-               "float64 (or leave --precision out); float32 is the GPU engine's (--engine gpu)\n",
-               how_chosen.c_str());
+  std::fprintf(stderr, "%s\n", sph::cpu_float32_refusal("sph", how_chosen).c_str());
 }
 
 int command_run(const std::string& path, std::string output, const std::string& engine_choice,
@@ -259,8 +257,7 @@ int command_run(const std::string& path, std::string output, const std::string& 
     return kExitBadInput;
   }
   // The GPU engine's real type: float32 unless float64 is asked for (unused on the CPU engine).
-  const sph::solver::GpuPrecision gpu_precision =
-      precision_choice == "float64" ? sph::solver::GpuPrecision::float64 : sph::solver::GpuPrecision::float32;
+  const sph::solver::GpuPrecision gpu_precision = sph::solver::gpu_precision_from_option(precision_choice);
   if (engine_choice == "auto")
     note = use_gpu ? "auto: using the GPU (" + sph::solver::gpu_description() + ")"
                    : "auto: " + why_no_gpu + "; using the CPU reference engine";

@@ -80,11 +80,6 @@ void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSessi
                     gpu ? "gpu ranks (host memory, per host, all its ranks)" : "cpu-reference (per host, all its ranks)");
 }
 
-/// The GPU engine's real type for --precision ("" or float32: float32; float64).
-sph::solver::GpuPrecision gpu_precision(const std::string& precision) {
-  return precision == "float64" ? sph::solver::GpuPrecision::float64 : sph::solver::GpuPrecision::float32;
-}
-
 /// CUDA devices this process can use (0 without a GPU or a GPU build).
 int usable_gpus() {
   int count = 0;
@@ -133,7 +128,7 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
     if (gpu) {
       sph::solver::GpuEngineOptions options;
       options.device = mpi.local_rank() % std::max(gpus, 1);
-      options.precision = gpu_precision(a.precision);
+      options.precision = sph::solver::gpu_precision_from_option(a.precision);
       sph::distributed::DistributedGpuEngine d =
           sph::distributed::make_distributed_gpu_engine(scene, all, MPI_COMM_WORLD, options, a.decomposition);
       domain = std::move(d.domain);
@@ -279,17 +274,15 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
                                (checkpoint.engine.engine == "gpu" ? "gpu" : "cpu"));
     // A run continues in its checkpoint's precision (the real type is part of the engine state).
     if (!a.precision.empty() && a.precision != checkpoint.engine.precision)
-      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "' with --precision " + a.precision +
-                               ": its checkpoint was written by the " + checkpoint.engine.engine + " engine in " +
-                               checkpoint.engine.precision + ", which must continue it; leave out --precision (or give "
-                               "--precision " + checkpoint.engine.precision + ")");
+      throw std::runtime_error(sph::restart_precision_refusal("sph-mpi", dir, a.precision, checkpoint.engine.engine,
+                                                              checkpoint.engine.precision));
     a.precision = checkpoint.engine.precision;
     if (ints.at("ranks") != mpi.size())
       throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by " +
                                std::to_string(ints.at("ranks")) + " MPI ranks, this is " + std::to_string(mpi.size()) +
                                "; continue it with mpirun -np " + std::to_string(ints.at("ranks")) +
                                " sph-mpi run --restart " + dir);
-    check_host_memory(scene, mpi, a.engine == "gpu", gpu_precision(a.precision));
+    check_host_memory(scene, mpi, a.engine == "gpu", sph::solver::gpu_precision_from_option(a.precision));
   } catch (const std::exception& e) {
     status = kExitBadInput;
     message = e.what();
@@ -323,9 +316,11 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   // precision come from its checkpoint and are checked against it there.
   if (a.restart.empty() && a.engine != "gpu" && a.precision == "float32") {
     if (root)
-      std::fprintf(stderr, "sph-mpi: --precision float32: %s is the CPU reference engine, which computes in float64 "
-                   "only; allowed with it: --precision float64 (or leave --precision out); float32 is the GPU "
-                   "engine's (--engine gpu)\n", a.engine.empty() ? "the default engine (cpu)" : "--engine cpu");
+      std::fprintf(stderr, "%s\n",
+                   sph::cpu_float32_refusal("sph-mpi", std::string(a.engine.empty() ? "the default engine (cpu)"
+                                                                                    : "--engine cpu") +
+                                                           " is the CPU reference engine")
+                       .c_str());
     return kExitBadInput;
   }
   if (a.engine == "gpu" && !every_rank_has_a_gpu(mpi, group)) return kExitBadInput;
@@ -340,7 +335,7 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   std::string message;
   try {
     scene = sph::load_scene(a.scene_path);
-    check_host_memory(scene, mpi, a.engine == "gpu", gpu_precision(a.precision));
+    check_host_memory(scene, mpi, a.engine == "gpu", sph::solver::gpu_precision_from_option(a.precision));
   } catch (const sph::SceneError& e) {
     status = kExitBadInput;
     message = e.what();

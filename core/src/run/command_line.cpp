@@ -55,6 +55,19 @@ void print_run_result(const std::string& program, const std::string& scene_name,
               summary["energy"]["balance_error_relative"].get<double>(), output_directory.c_str());
 }
 
+std::string cpu_float32_refusal(const std::string& program, const std::string& how_chosen) {
+  return program + ": --precision float32: " + how_chosen +
+         ", which computes in float64 only; allowed with it: --precision float64 (or leave --precision out); "
+         "float32 is the GPU engine's (--engine gpu)";
+}
+
+std::string restart_precision_refusal(const std::string& program, const std::string& dir, const std::string& asked,
+                                      const std::string& engine, const std::string& precision) {
+  return program + ": cannot restart '" + dir + "' with --precision " + asked + ": its checkpoint was written by the " +
+         engine + " engine in " + precision + ", which must continue it; leave out --precision (or give --precision " +
+         precision + ")";
+}
+
 void install_stop_signal_handlers(const char* message) {
   stop_message = message;
   struct sigaction action {};

@@ -29,6 +29,16 @@ std::string default_output_directory(const std::string& scene_name);
 void print_run_result(const std::string& program, const std::string& scene_name, const std::string& where,
                       const nlohmann::json& summary, const std::string& output_directory);
 
+/// The refusal of `--precision float32` with the CPU engine, which computes in float64 only:
+/// "<program>: --precision float32: <how_chosen>, which computes in float64 only; ..."
+/// (how_chosen: how the CPU engine came to run, e.g. "--engine cpu is the CPU reference engine").
+std::string cpu_float32_refusal(const std::string& program, const std::string& how_chosen);
+
+/// The refusal of a restart of `dir` with `--precision asked` where its checkpoint was written
+/// by `engine` in `precision` (a run continues in the real type of its engine state).
+std::string restart_precision_refusal(const std::string& program, const std::string& dir, const std::string& asked,
+                                      const std::string& engine, const std::string& precision);
+
 /// SIGINT and SIGTERM call request_stop (run_driver.hpp) and write `message` to stderr (it
 /// must outlive the program: a string literal); the handler resets itself, so a second signal
 /// ends the process at once (the run then continues from its last checkpoint).

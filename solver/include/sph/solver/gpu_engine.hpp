@@ -16,6 +16,12 @@ class GpuDomain;  // gpu_domain.hpp
 
 enum class GpuPrecision { float32, float64 };
 
+/// The GPU engine's real type for a `--precision` value of `sph run` or `sph-mpi run`: float64
+/// for "float64", float32 (the default) for "float32" or "" (not given).
+inline GpuPrecision gpu_precision_from_option(const std::string& option) {
+  return option == "float64" ? GpuPrecision::float64 : GpuPrecision::float32;
+}
+
 /// thread_per_particle: each thread gathers its particle's candidates (a warp then evaluates
 /// the union of its 32 particles' neighbour sets); warp_per_particle: a warp tests 32
 /// candidates of one particle at a time and evaluates the hits 32 at a time.
