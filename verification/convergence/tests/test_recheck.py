@@ -111,6 +111,12 @@ class ChangedCopies(unittest.TestCase):
             json.dump(results, f)
         return run_recheck(self.root)
 
+    def assert_caught(self, change, named):
+        """recheck.py exits 1 on the copy changed by `change` and names `named` in its report."""
+        status, out = self.recheck_with(change)
+        self.assertEqual(status, 1)
+        self.assertIn(named, out)
+
     def finest(self, results, quantity):
         return results["ladders"]["spacing"]["quantities"][quantity]["refinement"]
 
@@ -121,75 +127,55 @@ class ChangedCopies(unittest.TestCase):
     def test_a_changed_order_is_caught(self):
         def change(r):
             self.finest(r, "max_penetration_depth_m")["triplets"][0]["order"] *= 1.0001
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("order p", out)
+        self.assert_caught(change, "order p")
 
     def test_a_changed_gci_is_caught(self):
         def change(r):
             self.finest(r, "peak_axial_force_n")["triplets"][0]["gci_fine21"] *= 1.001
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("GCI_fine", out)
+        self.assert_caught(change, "GCI_fine")
 
     def test_a_changed_classification_is_caught(self):
         def change(r):
             self.finest(r, "peak_axial_force_n")["triplets"][1]["convergence"] = "monotone convergence"
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("classification", out)
+        self.assert_caught(change, "classification")
 
     def test_a_level_value_that_is_not_the_runs_is_caught(self):
         def change(r):
             r["ladders"]["spacing"]["levels"][2]["quantities"]["peak_axial_force_n"] += 0.01
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("dp-4mm peak_axial_force_n (raw)", out)
+        self.assert_caught(change, "dp-4mm peak_axial_force_n (raw)")
 
     def test_a_fit_that_is_not_the_least_squares_one_is_caught(self):
         def change(r):
             fit = self.finest(r, "max_penetration_depth_m")["fit"]
             fit["order"] += 0.01
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("fit", out)
+        self.assert_caught(change, "fit")
 
     def test_a_gci_from_the_wrong_ratio_is_caught(self):
         def change(r):
             t = self.finest(r, "peak_axial_force_n")["triplets"][0]
             t["gci_fine21"] = 1.25 * t["e_a21"] / (t["r32"] ** t["order"] - 1)   # r32 for r21
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("GCI_fine", out)
+        self.assert_caught(change, "GCI_fine")
 
     def test_a_changed_divergent_order_is_caught(self):
         def change(r):
             self.finest(r, "peak_axial_force_n")["triplets"][1]["order"] = None
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("triplet 1 order p", out)
+        self.assert_caught(change, "triplet 1 order p")
 
     def test_a_summary_that_is_not_the_finest_triplets_is_caught(self):
         def change(r):
             self.finest(r, "peak_axial_force_n")["order"] = 9.0
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("summary order", out)
+        self.assert_caught(change, "summary order")
 
     def test_a_triplet_of_other_levels_is_caught(self):
         def change(r):
             t = self.finest(r, "max_penetration_depth_m")["triplets"][1]
             t["f"] = [v * 1.01 for v in t["f"]]
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("triplet 1 levels", out)
+        self.assert_caught(change, "triplet 1 levels")
 
     def test_a_changed_reference_is_caught(self):
         def change(r):
             r["reference"]["peak_axial_force_n"]["value"] = 1700.0
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("reference peak_axial_force_n", out)
+        self.assert_caught(change, "reference peak_axial_force_n")
 
     def test_a_sensitivity_value_that_is_not_a_runs_is_caught(self):
         def change(r):
@@ -197,9 +183,7 @@ class ChangedCopies(unittest.TestCase):
             s["levels"][0]["f"] *= 1.05
             s["levels"][0]["relative_change"] = (s["levels"][0]["f"] - s["reference_f"]) / abs(s["reference_f"])
             s["relative_spread"] = abs(s["levels"][0]["relative_change"])
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("is a run's", out)
+        self.assert_caught(change, "is a run's")
 
     def test_a_missing_summary_is_exit_status_2(self):
         os.remove(os.path.join(self.root, "runs", "dp-4mm", "summary.json"))
@@ -209,9 +193,7 @@ class ChangedCopies(unittest.TestCase):
     def test_a_changed_sensitivity_is_caught(self):
         def change(r):
             r["ladders"]["engine"]["quantities"]["peak_axial_force_n"]["sensitivity"]["relative_spread"] *= 2
-        status, out = self.recheck_with(change)
-        self.assertEqual(status, 1)
-        self.assertIn("spread", out)
+        self.assert_caught(change, "spread")
 
     def test_a_changed_raw_output_is_caught(self):
         path = os.path.join(self.root, "runs", "dp-2mm", "summary.json")
@@ -220,9 +202,7 @@ class ChangedCopies(unittest.TestCase):
         summary["bodies"][0]["max_penetration_depth_m"] *= 1.000001
         with open(path, "w") as f:
             json.dump(summary, f)
-        status, out = self.recheck_with(lambda r: None)
-        self.assertEqual(status, 1)
-        self.assertIn("dp-2mm", out)
+        self.assert_caught(lambda r: None, "dp-2mm")
 
 
 if __name__ == "__main__":
