@@ -150,7 +150,7 @@ def do_analyze(study, plan, log=print, draw=True):
     os.makedirs(out, exist_ok=True)
     figures = plots.draw_all(study, plan, analysis, out) if draw else []
     analysis["figures"] = [os.path.basename(f) for f in figures]
-    report.write_json(analysis, os.path.join(out, "results.json"))
+    report.write_json(study, analysis, os.path.join(out, "results.json"))
     report.write_csv(study, plan, analysis, os.path.join(out, "results.csv"))
     report.write_markdown(study, plan, analysis, checks, figures,
                           os.path.join(out, "results.md"))

@@ -20,6 +20,8 @@ import json
 import os
 import platform
 
+import result_paths
+
 from . import studyfile
 
 COSTS = {"wall_seconds": "wall time (s)", "particle_steps": "particle-steps (particles x steps)"}
@@ -124,7 +126,12 @@ def _cell(v):
     return "" if v is None else str(v)
 
 
-def _write_csv(path, points, qs):
+def _path(study, path):
+    """A path as the Pareto files write it (result_paths)."""
+    return result_paths.recorded(path, study.root, study.output_root)
+
+
+def _write_csv(study, path, points, qs):
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(_COLUMNS + [f"value_{q}" for q in qs] + [f"error_{q}" for q in qs] +
@@ -132,7 +139,8 @@ def _write_csv(path, points, qs):
         for p in points:
             w.writerow([_cell(p.get(c)) for c in _COLUMNS] +
                        [_cell(p["values"][q]) for q in qs] +
-                       [_cell(p["errors"][q]) for q in qs] + [p.get("scene_file") or ""])
+                       [_cell(p["errors"][q]) for q in qs] +
+                       [_path(study, p.get("scene_file")) or ""])
 
 
 def _md_table(points, qs, cost):
@@ -158,15 +166,15 @@ def provenance(study, analysis, points):
     with open(study.path, "rb") as f:
         sha = hashlib.sha256(f.read()).hexdigest()
     return {
-        "study_file": os.path.relpath(study.path, study.root), "study_sha256": sha,
-        "study_name": study.name, "base_scene": os.path.relpath(study.base_scene, study.root),
+        "study_file": _path(study, study.path), "study_sha256": sha,
+        "study_name": study.name, "base_scene": _path(study, study.base_scene),
         "commits": uniq("commit"), "engines": uniq("engine"), "precisions": uniq("precision"),
         "devices": uniq("device"), "hostnames": uniq("hostname"),
         "reference": analysis.get("reference"),
         "written_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "written_by": "verification/convergence/pareto.py (python " + platform.python_version() +
                       ")",
-        "runs_root": os.path.relpath(study.output_root, study.root),
+        "runs_root": _path(study, study.output_root),
     }
 
 
@@ -180,8 +188,9 @@ def write_pareto(study, analysis, out_dir, quantities=None, cost="wall_seconds",
     os.makedirs(out_dir, exist_ok=True)
     front = pareto_front(points)
     paths = []
-    _write_csv(os.path.join(out_dir, "pareto.csv"), front, qs)
-    _write_csv(os.path.join(out_dir, "runs.csv"), sorted(points, key=lambda p: p["cost"]), qs)
+    _write_csv(study, os.path.join(out_dir, "pareto.csv"), front, qs)
+    _write_csv(study, os.path.join(out_dir, "runs.csv"), sorted(points, key=lambda p: p["cost"]),
+               qs)
     paths += [os.path.join(out_dir, "pareto.csv"), os.path.join(out_dir, "runs.csv")]
     prov = provenance(study, analysis, points)
     with open(os.path.join(out_dir, "provenance.json"), "w", encoding="utf-8") as f:
@@ -224,7 +233,7 @@ def write_pareto(study, analysis, out_dir, quantities=None, cost="wall_seconds",
         best = cheapest(points, tolerance)
         md += ["", f"## Cheapest run with error <= {tolerance:g}", "",
                (f"`{best['label']}`: {COSTS[cost]} {best['cost']:.4g}, error "
-                f"{100 * best['error']:.3g} %, scene `{os.path.relpath(best['scene_file'], study.root)}`"
+                f"{100 * best['error']:.3g} %, scene `{_path(study, best['scene_file'])}`"
                 if best else "none of the runs meets it")]
     md += ["", f"## All runs ({len(points)})", "",
            _md_table(sorted(points, key=lambda p: p["cost"]), qs, cost)]

@@ -1,5 +1,7 @@
 """Writing a study's analysis: results.json (everything, machine-readable), results.md (tables)
-and results.csv (one row per ladder level with the raw values and run directories)."""
+and results.csv (one row per ladder level with the raw values and run directories). Paths in
+them follow result_paths (verification/python): relative to the repository root (the study's
+root) when inside it, else to the output root."""
 
 import csv
 import datetime
@@ -7,7 +9,13 @@ import json
 import math
 import os
 
+import result_paths
+
 from . import results, studyfile
+
+
+def _path(study, path):
+    return result_paths.recorded(path, study.root, study.output_root)
 
 
 def _num(x, digits=5):
@@ -34,9 +42,10 @@ def _json_default(o):
     raise TypeError(repr(o))
 
 
-def write_json(analysis, path):
+def write_json(study, analysis, path):
+    recorded = result_paths.recorded_in(analysis, study.root, study.output_root)
     with open(path, "w", encoding="utf-8") as f:
-        json.dump(analysis, f, indent=2, sort_keys=False, default=_json_default)
+        json.dump(recorded, f, indent=2, sort_keys=False, default=_json_default)
         f.write("\n")
 
 
@@ -58,7 +67,7 @@ def write_csv(study, plan, analysis, path):
                             _num(r.get("wall_seconds"), 6), _num(r.get("particle_steps_per_second"), 6),
                             r.get("particle_steps") or ""] +
                            [repr(r["quantities"].get(q)) if r["quantities"].get(q) is not None
-                            else "" for q in qs] + [os.path.relpath(r["run_dir"], study.root)])
+                            else "" for q in qs] + [_path(study, r["run_dir"])])
 
 
 def _refinement_md(ref, q, axis_factor=1000.0, axis_unit="mm"):
@@ -127,9 +136,9 @@ def write_markdown(study, plan, analysis, checks, figures, path):
     md = [f"# Convergence study: {study.name}", ""]
     if study.description:
         md += [study.description, ""]
-    md += [f"Study file `{os.path.relpath(study.path, study.root)}`, base scene "
-           f"`{os.path.relpath(study.base_scene, study.root)}`, runs under "
-           f"`{os.path.relpath(study.output_root, study.root)}/runs/`. Written "
+    md += [f"Study file `{_path(study, study.path)}`, base scene "
+           f"`{_path(study, study.base_scene)}`, runs under "
+           f"`{_path(study, study.output_root)}/runs/`. Written "
            f"{datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')} by "
            "verification/convergence/converge.py; every number below is recomputed from the "
            "runs' summary.json (results.json holds them all).", "",

@@ -146,7 +146,9 @@ def finish(out, resolved, name, scene_path, engine_and_precision):
                    "device": "fake device", "selection": engine},
         "particles": {"total": particles, "soil": particles},
         "performance": {"wall_seconds": wall, "particle_steps_per_second": particles * steps / wall},
-        "scene": {"name": name, "file": scene_path, "resolved": "scene.resolved.yaml"},
+        # scene.file relative to the run directory, as sph writes it
+        "scene": {"name": name, "file": os.path.relpath(os.path.abspath(scene_path), out),
+                  "resolved": "scene.resolved.yaml"},
         "steps": {"total": steps},
         "time": {"end_time_s": end},
         "energy": {"balance_error_relative": 0.01},

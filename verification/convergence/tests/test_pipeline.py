@@ -150,6 +150,15 @@ class Pipeline(unittest.TestCase):
             prov = json.load(f)
         self.assertEqual(prov["commits"], ["fakecommit01"])
         self.assertEqual(prov["precisions"], ["float32", "float64"])
+        # paths relative to the study's root (result_paths), none of this machine's
+        self.assertEqual(a["runs"]["dp-1mm"]["run_dir"], os.path.join("out", "runs", "dp-1mm"))
+        self.assertEqual(a["runs"]["dp-1mm"]["scene_file"],
+                         os.path.join("out", "runs", "dp-1mm.yaml"))
+        for path in [os.path.join(adir, n) for n in ("results.json", "results.csv", "results.md")] + \
+                [os.path.join(res, n) for n in ("pareto.csv", "pareto.md", "runs.csv",
+                                                "provenance.json")]:
+            with open(path) as f:
+                self.assertNotIn(self.tmp + os.sep, f.read(), path)
         # a second pass runs nothing
         r = self.run_cli(self.study)
         self.assertEqual(r.returncode, 0, r.stderr)
