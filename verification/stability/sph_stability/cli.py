@@ -96,7 +96,8 @@ def main(argv=None):
             print(f"stability.py: {cmd}: {err}", file=sys.stderr)
             return 2
         out_dir = os.path.join(output_root, cmd)
-        report.write(res, out_dir, report.provenance(ctx, [sys.argv[0]] + list(argv)))
+        report.write(res, out_dir, report.provenance(ctx, [sys.argv[0]] + list(argv)), root,
+                     output_root)
         if not args.no_plots:
             try:
                 for f in plots.draw(res, out_dir):

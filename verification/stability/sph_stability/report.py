@@ -1,4 +1,6 @@
-"""results.json / results.md / results.csv of a study, with provenance."""
+"""results.json / results.md / results.csv of a study, with provenance. Paths in them follow
+result_paths (verification/python): relative to the repository root when inside it, else to
+the output root; the command line with its arguments inside the repository relative to it."""
 
 import csv
 import datetime
@@ -8,6 +10,8 @@ import os
 import platform
 import subprocess
 import sys
+
+import result_paths
 
 
 def provenance(ctx, argv):
@@ -104,11 +108,12 @@ def _csv_row(study, r):
     return row
 
 
-def write(result, out_dir, prov):
+def write(result, out_dir, prov, repo_root, output_root):
     os.makedirs(out_dir, exist_ok=True)
     result = dict(result)
     result["provenance"] = prov
     result["run_provenance"] = run_provenance(result)
+    result = result_paths.recorded_in(result, repo_root, output_root)
     with open(os.path.join(out_dir, "results.json"), "w", encoding="utf-8") as f:
         json.dump(_json_safe(result), f, indent=2, sort_keys=False)
         f.write("\n")

@@ -150,7 +150,9 @@ def run(scene_path, run_dir, doc):
             vals += [0.0, max(v0, env("FAKE_SPH_SPEED", 1e-6))]
             f.write(",".join(repr(float(v)) for v in vals) + "\n")
     summary = {
-        "scene": {"name": doc["name"], "file": scene_path},
+        # scene.file relative to the run directory, as sph writes it
+        "scene": {"name": doc["name"],
+                  "file": os.path.relpath(os.path.abspath(scene_path), run_dir)},
         "engine": {"name": "fake", "precision": "float64", "device": "none", "selection": "fake"},
         "build": {"git_commit": "fake000", "hostname": "fakehost"},
         "particles": {"soil": len(pos0), "wall": 0, "body": 0, "total": len(pos0)},

@@ -132,6 +132,15 @@ class Pipeline(unittest.TestCase):
         with open(os.path.join(self.out, "cfl", "results.csv")) as f:
             rows = f.read().splitlines()
         self.assertEqual(len(rows), 1 + 1 + len(case["runs"]))     # header, reference, runs
+        # the runs relative to the output root (outside the repository), the command's tool
+        # relative to the repository (result_paths); the scene, outside both, as given
+        for f in ("results.json", "results.csv", "results.md"):
+            with open(os.path.join(self.out, "cfl", f)) as fh:
+                self.assertNotIn(self.out + os.sep, fh.read(), f)
+        self.assertEqual(by_c[0.6]["run_dir"], os.path.join(
+            "cfl", "runs", "fake-impact_kick_drift_kick_cfl-0.6"))
+        self.assertIn("verification/stability/stability.py cfl", r["provenance"]["command"])
+        self.assertNotIn(_paths.REPO_ROOT, r["provenance"]["command"])
         # scenes beside their runs, with the header comment
         scene = os.path.join(self.out, "cfl", "runs", "fake-impact_kick_drift_kick_cfl-0.6.yaml")
         with open(scene) as f:
