@@ -28,10 +28,14 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO_ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+sys.path.insert(1, os.path.join(REPO_ROOT, "verification", "python"))   # result_paths
 
 try:
     import numpy as np
+    import result_paths
     from sph_analysis import report, snapshots
 except ImportError as err:
     sys.exit(f"analyze_run.py: {err}: run with Debian's /usr/bin/python3 "
@@ -98,6 +102,8 @@ def main(argv=None):
             from sph_analysis import plots
             figures = plots.all_figures(analysis, out)
         data["figures"] = {k: os.path.basename(v) for k, v in figures.items()}
+        # the run as result_paths writes it: relative to the repository root, or "." (itself)
+        data["run_dir"] = result_paths.recorded(data["run_dir"], REPO_ROOT, data["run_dir"])
         path = os.path.join(out, "crater.json")
         tmp = path + ".tmp"
         with open(tmp, "w", encoding="utf-8") as f:

@@ -104,6 +104,11 @@ class SyntheticRun(unittest.TestCase):
         self.assertEqual(self.data["axis_xy_m"], list(AXIS))
         self.assertEqual(self.data["bed_surface_z_m"], ZS)
 
+    def test_no_absolute_path(self):
+        # a run outside the repository is recorded as itself, "." (result_paths' rule)
+        self.assertEqual(self.data["run_dir"], ".")
+        self.assertNotIn(self.tmp, json.dumps(self.data))
+
     def test_crater(self):
         c = self.data["crater"]
         self.assertLessEqual(abs(c["depth_m"] - DEPTH), DP / 2, c)
