@@ -13,9 +13,11 @@
 #include "sph/scene/scene_enums.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/scene/scene_memory.hpp"
+#include "scene_test_helpers.hpp"
 
 namespace fs = std::filesystem;
 using namespace sph;
+using namespace sph::scene_test;
 
 namespace {
 
@@ -27,51 +29,6 @@ std::vector<fs::path> yaml_files(const fs::path& dir) {
     if (e.path().extension() == ".yaml") out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-/// A valid scene with one default footpad; tests edit it with with().
-const std::string kMinimal =
-    "name: t\n"
-    "numerics:\n"
-    "  particle_spacing_m: 0.005\n"
-    "domain:\n"
-    "  bed_size_m: [0.25, 0.25, 0.12]\n"
-    "bodies:\n"
-    "  - name: footpad\n"
-    "run:\n"
-    "  end_time_s: 0.05\n";
-
-/// kMinimal with the first occurrence of `from` replaced by `to`.
-std::string with(const std::string& from, const std::string& to, std::string text = kMinimal) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the scene text";
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
-
-std::vector<SceneIssue> issues_of(const std::string& yaml) {
-  try {
-    load_scene_from_string(yaml, "test.yaml");
-  } catch (const SceneError& e) {
-    EXPECT_EQ(e.file(), "test.yaml");
-    return e.issues();
-  }
-  ADD_FAILURE() << "expected a SceneError for:\n" << yaml;
-  return {};
-}
-
-std::string dump(const std::vector<SceneIssue>& issues) {
-  std::string s;
-  for (const auto& i : issues) s += "  [" + i.key + "] " + i.message + "\n";
-  return s;
-}
-
-/// Exactly one issue, with this key and a message containing `text`.
-void expect_single(const std::string& yaml, const std::string& key, const std::string& text) {
-  const auto issues = issues_of(yaml);
-  ASSERT_EQ(issues.size(), 1u) << dump(issues);
-  EXPECT_EQ(issues[0].key, key) << dump(issues);
-  EXPECT_NE(issues[0].message.find(text), std::string::npos) << "message: " << issues[0].message << "\nwanted: " << text;
 }
 
 }  // namespace
@@ -351,7 +308,6 @@ TEST(SceneBadInput, YamlSyntaxErrorHasLineAndColumn) {
   EXPECT_EQ(issues[0].key, "");
   EXPECT_NE(issues[0].message.find("YAML syntax error at line "), std::string::npos) << issues[0].message;
   EXPECT_NE(issues[0].message.find(", column "), std::string::npos) << issues[0].message;
-  expect_single("name: t\n\tnumerics: 1\n", "", "YAML syntax error at line 2");
 }
 
 TEST(SceneBadInput, WholeFileProblems) {

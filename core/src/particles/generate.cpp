@@ -9,8 +9,10 @@
 //    soil).
 #include "sph/particles/generate.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "sph/bodies/body_geometry.hpp"
 
@@ -70,7 +72,25 @@ void for_each_body_particle(const Scene& s, const BodyParams& b, F&& f) {
 
 }  // namespace
 
+double particle_count_bound(const Scene& scene) {
+  const double dp = scene.numerics.particle_spacing_m;
+  const std::array<double, 3>& bed = scene.domain.bed_size_m;
+  auto cells = [dp](double length) { return std::floor(length / dp + 0.5); };
+  const double layers = scene.resolved_wall_layers();
+  double count = (cells(bed[0]) + 2 * layers) * (cells(bed[1]) + 2 * layers) * (cells(bed[2]) + layers);
+  for (const BodyParams& b : scene.bodies) {
+    const BodyGeometry g = BodyGeometry::from(b);
+    const double across = 2 * std::ceil(g.radius / dp);
+    count += static_cast<double>(g.pads.size()) * across * across * std::ceil(g.height / dp);
+  }
+  return count;
+}
+
 ParticleCounts count_particles(const Scene& scene) {
+  const double bound = particle_count_bound(scene);
+  if (!(bound <= kMaxParticleCount))
+    throw std::overflow_error("count_particles: the scene '" + scene.name + "' needs about " + std::to_string(bound) +
+                              " particles, more than " + std::to_string(static_cast<long long>(kMaxParticleCount)));
   ParticleCounts c;
   const Lattice l = bed_lattice(scene);
   c.soil = static_cast<std::size_t>(l.nx * l.ny * l.nz);

@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "scene_rules.hpp"
+#include "scene_text.hpp"
 #include "sph/scene/scene_enums.hpp"
 
 namespace sph {
@@ -350,7 +351,7 @@ void read_domain(Reader& r, const YAML::Node& node, const std::string& path, Dom
 
 /// Reads one body; returns whether position_xy_m was given (else it defaults to the bed centre).
 bool read_body(Reader& r, const YAML::Node& node, const std::string& path, BodyParams& b) {
-  bool has_position = false;
+  bool has_position = false, has_velocity = false;
   r.visit(node, path,
           {r.block("name", true, [&](const YAML::Node& v, const std::string& k) { r.name(v, k, b.name); }),
            r.enum_field("shape", b.shape), r.num("diameter_m", b.diameter_m), r.num("height_m", b.height_m),
@@ -360,7 +361,11 @@ bool read_body(Reader& r, const YAML::Node& node, const std::string& path, BodyP
                      has_position = true;
                      r.numbers(v, k, b.position_xy_m);
                    }),
-           r.block("velocity_m_s", false, [&](const YAML::Node& v, const std::string& k) { r.numbers(v, k, b.velocity_m_s); }),
+           r.block("velocity_m_s", false,
+                   [&](const YAML::Node& v, const std::string& k) {
+                     has_velocity = true;
+                     r.numbers(v, k, b.velocity_m_s);
+                   }),
            r.block("angular_velocity_rad_s", false,
                    [&](const YAML::Node& v, const std::string& k) { r.numbers(v, k, b.angular_velocity_rad_s); }),
            r.enum_field("motion", b.motion),
@@ -380,6 +385,9 @@ bool read_body(Reader& r, const YAML::Node& node, const std::string& path, BodyP
                r.numbers(v[i], ki, b.pad_offsets_m[i]);
              }
            })});
+  // A fixed body's velocity defaults to rest (data/scenes/README.md); a velocity given with it
+  // is refused by validation.
+  if (b.motion == BodyMotion::fixed && !has_velocity) b.velocity_m_s = {0.0, 0.0, 0.0};
   return has_position;
 }
 
@@ -435,6 +443,31 @@ void read_scene(Reader& r, const YAML::Node& root, Scene& s) {
   if (has_bodies) read_bodies(r, bodies_node, "bodies", s);
 }
 
+/// Explicit YAML tags: the core schema's own (!!str, !!int, !!float, ...) name the plain values'
+/// types; any other (a custom '!kg 1.5') would be dropped silently by the reader, so it is an
+/// issue at its key.
+bool standard_tag(const std::string& tag) {
+  static const char* const allowed[] = {"", "?", "!", "tag:yaml.org,2002:str", "tag:yaml.org,2002:int",
+                                        "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
+                                        "tag:yaml.org,2002:null", "tag:yaml.org,2002:map",
+                                        "tag:yaml.org,2002:seq"};
+  return std::any_of(std::begin(allowed), std::end(allowed), [&](const char* a) { return tag == a; });
+}
+
+void find_custom_tags(const YAML::Node& node, const std::string& key, std::vector<Reader::Located>& out) {
+  if (!node.IsDefined()) return;
+  if (!standard_tag(node.Tag()))
+    out.push_back({node.Mark().line >= 0 ? node.Mark().line : kNoLine,
+                   {key, "the YAML tag '" + node.Tag() + "' is not supported: a scene value is a plain number, name "
+                         "or list (units are in the key names, e.g. mass_kg: 1.5); remove the tag"}});
+  if (node.IsMap()) {
+    for (const auto& kv : node)
+      find_custom_tags(kv.second, join_key(key, kv.first.IsScalar() ? kv.first.Scalar() : "?"), out);
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) find_custom_tags(node[i], index_key(key, i), out);
+  }
+}
+
 [[noreturn]] void throw_issues(const std::string& file, std::vector<Reader::Located> located) {
   std::stable_sort(located.begin(), located.end(),
                    [](const Reader::Located& a, const Reader::Located& b) { return a.line < b.line; });
@@ -445,7 +478,10 @@ void read_scene(Reader& r, const YAML::Node& root, Scene& s) {
 
 }  // namespace
 
-Scene load_scene_from_string(const std::string& yaml_text, const std::string& source_name) {
+Scene load_scene_from_string(const std::string& file_text, const std::string& source_name) {
+  const std::string yaml_text = scene_text::without_bom(file_text);
+  if (std::vector<SceneIssue> text = scene_text::text_issues(yaml_text); !text.empty())
+    throw SceneError(source_name, std::move(text));
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(yaml_text);
@@ -470,6 +506,7 @@ Scene load_scene_from_string(const std::string& yaml_text, const std::string& so
   read_scene(reader, docs[0], scene);
 
   std::vector<Reader::Located> located = std::move(reader.issues);
+  find_custom_tags(docs[0], "", located);
   for (SceneIssue& issue : scene_issues(scene, reader.bad)) {
     const int line = reader.line_of(issue.key);
     located.push_back({line, std::move(issue)});
@@ -486,10 +523,17 @@ Scene load_scene(const std::string& path) {
   if (fs::is_directory(st)) throw SceneError(path, {{"", "cannot read the scene file: it is a directory"}});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, {{"", std::string("cannot open the scene file: ") + std::strerror(errno)}});
-  std::ostringstream text;
-  text << in.rdbuf();
+  // At most kMaxSceneBytes + 1 bytes are read, whatever the file is (a device, a pipe, a huge
+  // data file): one more than the cap tells that it is too long.
+  std::string text(scene_text::kMaxSceneBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw SceneError(path, {{"", "cannot read the scene file: read error"}});
-  return load_scene_from_string(text.str(), path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > scene_text::kMaxSceneBytes)
+    throw SceneError(path, {{"", "the file is larger than " + std::to_string(scene_text::kMaxSceneBytes) +
+                                     " bytes, the most a scene file may hold (a scene is a few kilobytes of YAML: is "
+                                     "this the right file?)"}});
+  return load_scene_from_string(text, path);
 }
 
 }  // namespace sph

@@ -17,6 +17,12 @@ std::string three_digits(double v) {
   return buf;
 }
 std::string gib(double bytes) { return three_digits(bytes / kGiB) + " GiB"; }
+/// A byte count per particle as a whole number ("1638", not "1638.3088553239998").
+std::string whole_bytes(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f", bytes);
+  return buf;
+}
 }  // namespace
 
 void check_memory_for_count(const Scene& scene, std::size_t particle_count, double bytes_per_particle,
@@ -24,16 +30,13 @@ void check_memory_for_count(const Scene& scene, std::size_t particle_count, doub
   const double estimate = static_cast<double>(particle_count) * bytes_per_particle;
   if (!(estimate > available_bytes)) return;
   const double dp = scene.numerics.particle_spacing_m;
-  // Round the advice up in the third significant digit so that it does fit.
-  double fit = dp * std::cbrt(estimate / available_bytes);
-  const double scale = std::pow(10.0, std::floor(std::log10(fit)) - 2.0);
-  fit = std::ceil(fit / scale) * scale;
+  const double fit = dp * std::cbrt(estimate / available_bytes);
   throw SceneError(scene_rules::scene_file(scene),
                    {{"numerics.particle_spacing_m",
                      "the run needs about " + std::to_string(particle_count) + " particles x " +
-                         scene_rules::format_number(bytes_per_particle) + " bytes = " + gib(estimate) +
+                         whole_bytes(bytes_per_particle) + " bytes = " + gib(estimate) +
                          ", more than the " + gib(available_bytes) + " available to engine '" + engine_name +
-                         "'; increase particle_spacing_m to at least " + three_digits(fit) +
+                         "'; increase particle_spacing_m to at least " + scene_rules::format_at_least(fit) +
                          " (now " + scene_rules::format_number(dp) + ") or reduce domain.bed_size_m"}});
 }
 

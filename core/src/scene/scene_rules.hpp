@@ -20,6 +20,9 @@ constexpr Bound closed(double lo, double hi) { return {lo, hi, false, false}; }
 constexpr Bound left_open(double lo, double hi) { return {lo, hi, true, false}; }
 constexpr Bound open(double lo, double hi) { return {lo, hi, true, true}; }
 
+// names: the default output folder runs/<name>-YYYYmmdd-HHMMSS[-N] must fit a file name
+// (NAME_MAX = 255 bytes on Linux file systems), with room for the stamp and a suffix.
+inline constexpr std::size_t kMaxNameLength = 200;
 // material (TJ-1 defaults: paper Table 2)
 inline constexpr Bound kDensity = left_open(0, 20000);
 inline constexpr Bound kYoungs = left_open(0, 1e12);
@@ -83,6 +86,8 @@ std::string leaf_name(const std::string& key);
 std::string suggestion(const std::string& word, const std::vector<std::string>& candidates);
 /// Scene names and body names: non-empty, [A-Za-z0-9._-]+.
 bool valid_name(const std::string& s);
+/// `v` rounded up in its third significant digit, as text: advice ("at least 0.0123") that holds.
+std::string format_at_least(double v);
 
 /// Range and cross-field checks of a built Scene, in key order. Keys in `skip` (already
 /// reported by the loader) are not checked again, nor are rules that depend on them.

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "scene_rules.hpp"
+#include "sph/particles/generate.hpp"
 
 namespace sph {
 
@@ -51,6 +52,14 @@ std::string format_number(double v) {
   }
   exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
   return mantissa + "e" + sign + exponent;
+}
+
+std::string format_at_least(double v) {
+  if (!(v > 0) || !std::isfinite(v)) return format_approx(v);
+  const double scale = std::pow(10.0, std::floor(std::log10(v)) - 2.0);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", std::ceil(v / scale) * scale);
+  return buf;
 }
 
 std::string format_approx(double v) {
@@ -198,6 +207,10 @@ void check_layers(Checker& c, const std::string& key, int layers, const Scene& s
 void check_fields(Checker& c, const Scene& s) {
   if (c.ok("name") && !valid_name(s.name))
     c.fail("name", "'" + s.name + "' is not a valid name; allowed: one or more of A-Z a-z 0-9 . _ -");
+  if (c.ok("name") && s.name.size() > kMaxNameLength)
+    c.fail("name", "a name of " + std::to_string(s.name.size()) + " characters; allowed: 1 to " +
+                       std::to_string(kMaxNameLength) +
+                       " characters (the default output folder runs/<name>-<date>-<time> must fit a file name)");
 
   const MaterialParams& m = s.material;
   c.range("material.density_kg_m3", m.density_kg_m3, kDensity);
@@ -288,12 +301,51 @@ void check_body_fields(Checker& c, const Scene& s, std::size_t i) {
       c.fail(k("angular_velocity_rad_s"), "motion: vertical does not rotate; allowed: angular_velocity_rad_s = "
                                           "[0, 0, 0] (use motion: free to spin the body)");
   }
+  // A fixed body does not move (rigid_body.hpp kick() and drift() leave it): a velocity would be
+  // dropped without a word.
+  if (b.motion == BodyMotion::fixed && c.ok(k("motion"))) {
+    if (c.ok(k("velocity_m_s")) && (b.velocity_m_s[0] != 0.0 || b.velocity_m_s[1] != 0.0 || b.velocity_m_s[2] != 0.0))
+      c.fail(k("velocity_m_s"), "motion: fixed does not move; allowed: velocity_m_s = [0, 0, 0] (use motion: "
+                                "vertical, free or prescribed for a moving body)");
+    if (c.ok(k("angular_velocity_rad_s")) &&
+        (b.angular_velocity_rad_s[0] != 0.0 || b.angular_velocity_rad_s[1] != 0.0 ||
+         b.angular_velocity_rad_s[2] != 0.0))
+      c.fail(k("angular_velocity_rad_s"), "motion: fixed does not rotate; allowed: angular_velocity_rad_s = "
+                                          "[0, 0, 0] (use motion: free to spin the body)");
+  }
   // A prescribed body moves at velocity_m_s throughout; its drive's work is counted for
   // translation only (host_rigid_body.hpp kick), so it may not spin.
   if (b.motion == BodyMotion::prescribed && c.ok(k("motion")) && c.ok(k("angular_velocity_rad_s")) &&
       (b.angular_velocity_rad_s[0] != 0.0 || b.angular_velocity_rad_s[1] != 0.0 || b.angular_velocity_rad_s[2] != 0.0))
     c.fail(k("angular_velocity_rad_s"), "motion: prescribed translates at velocity_m_s only; allowed: "
                                         "angular_velocity_rad_s = [0, 0, 0]");
+}
+
+/// The particle count, in floating point, against kMaxParticleCount: a bed of 1e27 particles is
+/// refused here, before anything counts it in integers (or loops over it).
+void check_particle_count(Checker& c, const Scene& s) {
+  for (const char* key : {"numerics.particle_spacing_m", "numerics.smoothing_length_ratio", "domain.bed_size_m",
+                          "domain.wall_layers"})
+    if (!c.ok(key)) return;
+  for (std::size_t i = 0; i < s.bodies.size(); ++i)
+    for (const char* leaf : {"diameter_m", "height_m", "shape", "pad_offsets_m", "particle_layers"})
+      if (!c.ok(body_key(i, leaf))) return;
+  const double count = particle_count_bound(s);
+  if (!std::isfinite(count) || count <= kMaxParticleCount) return;
+  // Counts scale about as dp^-3 (the lattice rounds, the walls keep their layers): from that
+  // guess, the spacing grows until the bound is under the limit.
+  Scene probe = s;
+  double fit = s.numerics.particle_spacing_m * std::cbrt(count / kMaxParticleCount);
+  for (int i = 0; i < 200; ++i, fit *= 1.01) {
+    probe.numerics.particle_spacing_m = fit;
+    if (particle_count_bound(probe) <= kMaxParticleCount) break;
+  }
+  c.fail("numerics.particle_spacing_m",
+         "the scene needs about " + format_approx(count) + " particles (domain.bed_size_m / particle_spacing_m "
+         "cubed, with walls and bodies); allowed: at most " +
+             std::to_string(static_cast<long long>(kMaxParticleCount)) +
+             " (2^31 - 1, the most the engines index); increase particle_spacing_m to at least " + format_at_least(fit) +
+         " (now " + format_number(s.numerics.particle_spacing_m) + ") or reduce domain.bed_size_m");
 }
 
 void check_cross_fields(Checker& c, const Scene& s) {
@@ -427,6 +479,7 @@ void check_cross_fields(Checker& c, const Scene& s) {
                                        format_approx(min_dist) + " for bodies at the same height");
     }
   }
+  check_particle_count(c, s);
 }
 
 }  // namespace

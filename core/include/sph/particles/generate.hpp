@@ -16,8 +16,20 @@ struct ParticleCounts {
   std::size_t total() const { return soil + wall + body; }
 };
 
-/// Counts without allocating particle storage (used by validation's memory estimate).
+/// The most particles a scene may need: the GPU engine indexes particles (sort order, tags) with
+/// 32-bit integers, and no machine holds more in memory (2^31 - 1 x 160 bytes = 320 GiB).
+/// Validation refuses larger scenes (scene_validate.cpp).
+inline constexpr double kMaxParticleCount = 2147483647.0;
+
+/// Counts without allocating particle storage (used by validation's memory estimate). Throws
+/// std::overflow_error for a scene whose particle_count_bound() is over kMaxParticleCount
+/// (validation refuses those first).
 ParticleCounts count_particles(const Scene& scene);
+
+/// The particle count computed in floating point: the bed lattice and its wall layers exactly,
+/// the bodies by the lattice points their loops visit (at least their particle count). It
+/// cannot wrap around however small the spacing, and costs nothing to compute.
+double particle_count_bound(const Scene& scene);
 
 /// Generates the initial particles. Soil and walls carry the geostatic stress
 /// sigma_zz = -rho0 g (z_surface - z), sigma_xx = sigma_yy = K0 sigma_zz; bodies start stress-free.
