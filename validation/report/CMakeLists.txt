@@ -2,6 +2,8 @@
 # h5py, matplotlib; make_report.py, the package sph_report; no build step). Tests under label
 # unit with the interpreter validation/analysis chose (SPH_ANALYSIS_PYTHON):
 #   report_gaps   the report from synthetic run outputs with missing/failed runs (seconds)
+#   report_missing_inputs  the report from study/results.json alone, as committed: complete
+#                 runs whose time series and figures are absent are marked gaps (seconds)
 #   report_smoke  data/studies/smoke.yaml end to end: tiny CPU runs through the real sph and
 #                 sph-theory, analyze_run.py, the fit, the theory, then the report (about a
 #                 minute on 2 cores); skipped (77) when either executable is not built
@@ -20,6 +22,11 @@ add_test(NAME report_gaps
          COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v tests.test_report
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(report_gaps PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "${_sph_report_env}")
+add_test(NAME report_missing_inputs
+         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v tests.test_missing_inputs
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(report_missing_inputs PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "${_sph_report_env}")
 
 if(TARGET sph AND TARGET sph_theory_cli)

@@ -15,8 +15,13 @@ previous results.json are used (or are gaps).
 
 With an output root: the figures and report from its study/results.json alone.
 
-Exit status 0 when the report was written (gaps included); 2 for a bad study file or
-arguments; 1 when writing failed. See validation/report/README.md.
+A missing input (a run's time series, a theory history, an analyze_run.py figure, a key of
+results.json) is a marked gap on the page, named with the command that makes it, and a
+warning on stderr (one line per gap); the rest of the report is drawn.
+
+Exit status 0 when the report was written (gaps included); 2 for a bad study file, a file that
+is not a study's results.json, or bad arguments; 1 when writing failed. See
+validation/report/README.md.
 """
 
 import argparse
@@ -55,8 +60,13 @@ def main(argv=None):
         except (OSError, json.JSONDecodeError) as err:
             print(f"make_report.py: {path}: cannot be read ({err})", file=sys.stderr)
             return 2
+        if not (isinstance(res, dict) and isinstance(res.get("study"), dict)
+                and isinstance(res.get("cases"), dict)):
+            print(f"make_report.py: {path}: not a study's results.json (no 'study' and 'cases' "
+                  "objects)", file=sys.stderr)
+            return 2
         out = args.out or os.path.join(args.study, "report")
-        report, figs = build.write_report(res, out)
+        report, figs, warnings = build.write_report(res, out, args.study)
     else:
         try:
             study = studyfile.load_study(args.study, os.path.abspath(args.output_root)
@@ -69,7 +79,9 @@ def main(argv=None):
         except FileNotFoundError as err:
             print(f"make_report.py: {err}", file=sys.stderr)
             return 2
-        report, figs = build.build(study, tools, args.out, analyze=not args.no_analyze)
+        report, figs, warnings = build.build(study, tools, args.out, analyze=not args.no_analyze)
+    for w in warnings:
+        print(f"make_report.py: warning: {w}", file=sys.stderr)
     gaps = [k for k, v in figs.items() if v.gap]
     print(f"report: {report}")
     print(f"figures: {len(figs) - len(gaps)} drawn, {len(gaps)} gaps"

@@ -1,14 +1,23 @@
 """The whole report: results (validation/study's post-processing of the existing run outputs;
-nothing is re-run), figures, and report.html."""
+nothing is re-run), figures, and report.html. A missing input (a run's time series, a theory
+history, an analyze_run.py figure, a key results.json lacks) is a marked gap on the page and
+a warning, never a failure: every builder runs guarded, and the page is always written."""
 
 import json
 import os
 import shutil
 
+import result_paths
 from sph_study import pipeline
 
+from . import REPO_ROOT
 from . import figures as F
 from . import html as H
+from .inputs import Missing, StudyFiles
+
+# What a figure or section builder raises on a results.json without the keys or values it
+# expects (an older or hand-made file): caught, shown as a gap naming the error.
+BUILDER_ERRORS = (KeyError, TypeError, ValueError, IndexError, AttributeError)
 
 
 def _cases(res, role=None, exclude_role=None):
@@ -354,7 +363,8 @@ def section_hemisphere(res, figs, rdir):
     return parts
 
 
-def section_craters(res, figs, rdir, fig_dir):
+def section_craters(files, figs, rdir, fig_dir, warnings):
+    res = files.res
     parts = ["<h2 id=\"sec-craters\">7. Craters and failure surfaces (paper §3.3)</h2>",
              '<p class="note">From validation/analysis/analyze_run.py on the final snapshot: '
              "crater depth (lowest point of the azimuthally averaged profile), rim-to-rim width, "
@@ -395,8 +405,14 @@ def section_craters(res, figs, rdir, fig_dir):
             continue
         parts.append(f"<h3>{H.esc(n)}</h3>")
         for key in ("crater_profile", "plastic_strain_midplane", "stress_midplane", "blocks"):
-            src = figs_c.get(key)
-            if not src or not os.path.isfile(src):
+            if not figs_c.get(key):
+                continue
+            try:
+                src = files.analysis_figure(n, figs_c[key])
+            except Missing as err:
+                parts.append(H.figure(F.Figure(f"{n}-{key}", None, f"{n}: {captions[key]}",
+                                               str(err)), rdir))
+                warnings.append(f"gap: {n}-{key}: {err}")
                 continue
             dst = os.path.join(fig_dir, "cases", n, os.path.basename(src))
             os.makedirs(os.path.dirname(dst), exist_ok=True)
@@ -446,57 +462,93 @@ def section_provenance(res):
             H.table(heads, rows, "provenance", left_cols=6, row_classes=cls)]
 
 
-def make_figures(res, fig_dir):
+def _figure(key, draw, *args):
+    """draw(*args), or a gap naming what results.json lacks."""
+    try:
+        return draw(*args)
+    except BUILDER_ERRORS as err:
+        return F.Figure(key, None, f"Figure {key}.",
+                        f"cannot be drawn from results.json: {type(err).__name__}: {err}")
+
+
+def make_figures(files, fig_dir):
     figs = {}
     for g in ("by_velocity", "by_mass"):
-        figs[f"histories_{g}"] = F.histories(res, fig_dir, g)
-        figs[f"craters_{g}"] = F.craters(res, fig_dir, g)
+        figs[f"histories_{g}"] = _figure(f"histories_{g}", F.histories, files, fig_dir, g)
+        figs[f"craters_{g}"] = _figure(f"craters_{g}", F.craters, files, fig_dir, g)
     for v in ("velocity", "mass"):
-        figs[f"comparison_{v}"] = F.comparison(res, fig_dir, v)
-    figs["plate_sinkage"] = F.plate_sinkage(res, fig_dir)
-    figs["energy_partition"] = F.energy_partition(res, fig_dir)
-    figs["energy_balance"] = F.energy_balance(res, fig_dir)
-    for n, c in res["cases"].items():
+        figs[f"comparison_{v}"] = _figure(f"comparison_{v}", F.comparison, files, fig_dir, v)
+    figs["plate_sinkage"] = _figure("plate_sinkage", F.plate_sinkage, files, fig_dir)
+    figs["energy_partition"] = _figure("energy_partition", F.energy_partition, files, fig_dir)
+    figs["energy_balance"] = _figure("energy_balance", F.energy_balance, files, fig_dir)
+    for n, c in files.res["cases"].items():
         if c.get("role") == "plate_sinkage":
             continue
-        figs[f"stages_{n}"] = F.case_stages(res, fig_dir, n)
+        figs[f"stages_{n}"] = _figure(f"stages_{n}", F.case_stages, files, fig_dir, n)
         if c.get("role") == "hemisphere":
-            figs[f"hemisphere_{n}"] = F.hemisphere(res, fig_dir, n)
+            figs[f"hemisphere_{n}"] = _figure(f"hemisphere_{n}", F.hemisphere, files,
+                                              fig_dir, n)
     return figs
 
 
-def write_report(res, out_dir):
-    """Figures and report.html from a results dict; returns (path, figures)."""
+def figure_warnings(figs):
+    """One line per gap figure and per input a drawn figure lacks."""
+    out = []
+    for k, v in figs.items():
+        if v.gap:
+            out.append(f"gap: {k}: {v.reason}")
+        out += [f"drawn without: {k}: {note}" for note in v.notes]
+    return out
+
+
+def write_report(res, out_dir, output_root):
+    """Figures and report.html from a results dict (as results.json holds it) whose output
+    root is now at output_root; returns (path, figures, warnings)."""
     os.makedirs(out_dir, exist_ok=True)
     fig_dir = os.path.join(out_dir, "figures")
-    figs = make_figures(res, fig_dir)
+    files = StudyFiles(res, output_root)
+    figs = make_figures(files, fig_dir)
+    warnings = figure_warnings(figs)
+
+    def section(name, build_parts, *args):
+        """build_parts(*args), or a marked gap naming what results.json lacks."""
+        try:
+            return build_parts(*args)
+        except BUILDER_ERRORS as err:
+            reason = (f"section {name} cannot be written from results.json: "
+                      f"{type(err).__name__}: {err}")
+            warnings.append(f"gap: {reason}")
+            return [f'<div class="gapfig" id="sec-gap-{H.esc(name)}"><b>Section missing '
+                    f"(gap):</b> {H.esc(reason)}</div>"]
     parts = []
-    parts += section_header(res)
+    parts += section("study", section_header, res)
     parts.append('<p><a href="#sec-cases">cases</a> | <a href="#sec-table">case table</a> | '
                  '<a href="#sec-histories">histories</a> | <a href="#sec-theory">theory</a> | '
                  '<a href="#sec-fit">plate sinkage</a> | <a href="#sec-stages">stages</a> | '
                  '<a href="#sec-hemisphere">hemisphere</a> | <a href="#sec-craters">craters</a> | '
                  '<a href="#sec-health">health</a> | <a href="#sec-provenance">provenance</a></p>')
-    parts += section_cases(res)
-    parts += section_case_table(res)
-    parts += section_histories(figs, out_dir)
-    parts += section_theory(res, figs, out_dir)
-    parts += section_fit(res, figs, out_dir)
-    parts += section_stages(res, figs, out_dir)
-    parts += section_hemisphere(res, figs, out_dir)
-    parts += section_craters(res, figs, out_dir, fig_dir)
-    parts += section_health(res, figs, out_dir)
-    parts += section_provenance(res)
-    parts.append(f'<p class="note">Data: <code>{H.esc(os.path.join(res["study"]["output_root"], "study", "results.json"))}</code>. '
+    parts += section("cases", section_cases, res)
+    parts += section("case-table", section_case_table, res)
+    parts += section("histories", section_histories, figs, out_dir)
+    parts += section("theory", section_theory, res, figs, out_dir)
+    parts += section("fit", section_fit, res, figs, out_dir)
+    parts += section("stages", section_stages, res, figs, out_dir)
+    parts += section("hemisphere", section_hemisphere, res, figs, out_dir)
+    parts += section("craters", section_craters, files, figs, out_dir, fig_dir, warnings)
+    parts += section("health", section_health, res, figs, out_dir)
+    parts += section("provenance", section_provenance, res)
+    study = res.get("study") or {}
+    parts.append(f'<p class="note">Data: <code>{H.esc(os.path.join(study.get("output_root") or "?", "study", "results.json"))}</code>. '
                  "Regenerate: <code>/usr/bin/python3 validation/report/make_report.py "
-                 f"{H.esc(res['study']['file'])}</code>.</p>")
+                 f"{H.esc(study.get('file'))}</code>.</p>")
     path = os.path.join(out_dir, "report.html")
     with open(path, "w", encoding="utf-8") as f:
-        f.write(H.page(f"Validation report: {res['study']['name']}", parts))
+        f.write(H.page(f"Validation report: {study.get('name')}", parts))
     with open(os.path.join(out_dir, "figures.json"), "w", encoding="utf-8") as f:
-        json.dump({k: {"path": v.path, "gap": v.gap, "reason": v.reason} for k, v in figs.items()},
+        json.dump({k: {"path": result_paths.recorded(v.path, REPO_ROOT, out_dir), "gap": v.gap,
+                       "reason": v.reason, "notes": v.notes} for k, v in figs.items()},
                   f, indent=1)
-    return path, figs
+    return path, figs, warnings
 
 
 def build(study, tools, out_dir=None, analyze=True, log=print):
@@ -506,4 +558,4 @@ def build(study, tools, out_dir=None, analyze=True, log=print):
         pipeline.analyze_cases(study, log=log)
     res = pipeline.postprocess(study, tools, log=log)
     out_dir = out_dir or os.path.join(study.output_root, "report")
-    return write_report(res, out_dir)
+    return write_report(res, out_dir, study.output_root)

@@ -1,7 +1,8 @@
 """The report's figures, drawn headless (matplotlib Agg) from results.json (validation/study) and
-the run directories' time series. Each function returns a Figure record (path, caption) or a
-gap (path None, reason) when its data are missing: the report marks gaps, it never fails on
-them.
+the files beside it (inputs.StudyFiles: the runs' time series, theory histories, plate-sinkage
+samples). Each function returns a Figure record (path, caption, and notes naming the inputs
+it was drawn without) or a gap (path None, reason: which input is missing and how to make
+it): the report marks gaps, it never fails on them.
 
 Time axes are the runs' time_s (0 at the release of the body, which starts above the bed, as
 in the paper's Figs. 8-9); depths are H = z_surface - z_lowest (SPEC section 3) unless a
@@ -9,7 +10,6 @@ caption says otherwise.
 """
 
 import dataclasses
-import json
 import os
 
 import matplotlib
@@ -18,8 +18,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sph_study import sinkage, stages, theory  # noqa: E402
-from sph_study import timeseries as tsmod  # noqa: E402
+from sph_study import sinkage, stages  # noqa: E402
+
+from .inputs import Missing  # noqa: E402
 
 SET_STYLES = {0: "-", 1: "--", 2: ":", 3: "-."}
 
@@ -30,6 +31,7 @@ class Figure:
     path: str          # None for a gap
     caption: str
     reason: str = ""   # why it is a gap
+    notes: list = dataclasses.field(default_factory=list)   # inputs a drawn figure lacks
 
     @property
     def gap(self):
@@ -47,18 +49,16 @@ def _save(fig, path):
     return path
 
 
+def _drawn(key, fig, path, caption, notes):
+    """The Figure of a drawn figure; the inputs it lacks are named in its caption."""
+    if notes:
+        caption += " Drawn without (gaps): " + "; ".join(notes) + "."
+    return Figure(key, _save(fig, path), caption, notes=list(notes))
+
+
 def _complete(res, name):
     c = res["cases"].get(name) or {}
     return c.get("status", {}).get("state") == "complete" and c.get("row") is not None
-
-
-def _series(res, name):
-    c = res["cases"][name]
-    ts = tsmod.read_run(c["run_dir"])
-    if ts is None:
-        return None, None
-    bodies = ts.bodies()
-    return ts, (bodies[0] if bodies else None)
 
 
 def _label(res, name):
@@ -66,8 +66,9 @@ def _label(res, name):
     return f"{i['velocity_m_s']:g} m/s, {i['mass_kg']:g} kg"
 
 
-def histories(res, out_dir, group):
+def histories(files, out_dir, group):
     """Axial force and penetration depth against time for a group (paper Figs. 8, 9)."""
+    res = files.res
     names = res["groups"].get(group) or []
     what = {"by_velocity": ("landing velocities", "8", "mass"),
             "by_mass": ("footpad masses", "9", "velocity")}[group]
@@ -81,11 +82,16 @@ def histories(res, out_dir, group):
     if not have:
         return _gap(key, caption, "no complete run in this group" if names else
                     "the study has no case in this group")
-    fig, ax = plt.subplots(1, 2, constrained_layout=True, figsize=(12, 4.2))
+    series, notes = {}, []
     for n in have:
-        ts, body = _series(res, n)
-        if ts is None or body is None:
-            continue
+        try:
+            series[n] = files.series(n)
+        except Missing as err:
+            notes.append(str(err))
+    if not series:
+        return _gap(key, caption, "; ".join(notes))
+    fig, ax = plt.subplots(1, 2, constrained_layout=True, figsize=(12, 4.2))
+    for n, (ts, body) in series.items():
         b = ts.body(body)
         t = b["time"] * 1e3
         line, = ax[0].plot(t, b["axial_force"], lw=1, label=_label(res, n))
@@ -99,12 +105,13 @@ def histories(res, out_dir, group):
     missing = [n for n in names if n not in have]
     if missing:
         caption += " Missing runs (gaps): " + ", ".join(missing) + "."
-    return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
+    return _drawn(key, fig, os.path.join(out_dir, f"{key}.png"), caption, notes)
 
 
-def comparison(res, out_dir, vary):
+def comparison(files, out_dir, vary):
     """Peak force and maximum depth against v or m beside the theory curves, with relative
     differences (the paper's Fig. 6)."""
+    res = files.res
     group = "by_velocity" if vary == "velocity" else "by_mass"
     names = [n for n in (res["groups"].get(group) or [])]
     xkey, xlabel = (("velocity_m_s", "landing velocity v0 (m/s)") if vary == "velocity"
@@ -136,8 +143,10 @@ def comparison(res, out_dir, vary):
         c = res["cases"][n]
         x = c["inputs"][xkey]
         row = c["row"]
-        ax[0, 0].plot(x, row["peak_axial_force_n"], "o", color="C0")
-        ax[0, 1].plot(x, row["max_penetration_depth_m"] * 1e3, "o", color="C0")
+        if row.get("peak_axial_force_n") is not None:
+            ax[0, 0].plot(x, row["peak_axial_force_n"], "o", color="C0")
+        if row.get("max_penetration_depth_m") is not None:
+            ax[0, 1].plot(x, row["max_penetration_depth_m"] * 1e3, "o", color="C0")
         for i, (sname, cmp_) in enumerate((c.get("comparison") or {}).items()):
             m = markers[i % len(markers)]
             for j, k in ((0, "rel_diff_peak_force"), (1, "rel_diff_max_depth")):
@@ -167,8 +176,9 @@ def comparison(res, out_dir, vary):
     return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
 
 
-def plate_sinkage(res, out_dir):
+def plate_sinkage(files, out_dir):
     """p(z) of the plate-sinkage run, the fit window and the fitted law."""
+    res = files.res
     fit = res.get("fit") or {}
     key = "plate_sinkage"
     caption = ("Plate sinkage: pressure p = F_axial/(pi b^2) against sinkage z = z_surface - "
@@ -178,11 +188,16 @@ def plate_sinkage(res, out_dir):
                "study's other plate-sinkage runs, if any (e.g. a plate-speed check).")
     if fit.get("status") in (None, "none"):
         return _gap(key, caption, "the study has no plate-sinkage fit")
-    all_csv = fit.get("all_csv")
-    if not all_csv or not os.path.isfile(all_csv):
+    if not fit.get("all_csv"):
         return _gap(key, caption, fit.get("reason") or "no plate-sinkage samples")
-    za, pa = sinkage.read_csv(all_csv)
-    zf, pf = sinkage.read_csv(fit["fit_csv"])
+    try:
+        za, pa = sinkage.read_csv(files.plate_samples(fit["all_csv"],
+                                                      "the plate's pressure-sinkage samples"))
+        zf, pf = sinkage.read_csv(files.plate_samples(fit.get("fit_csv"),
+                                                      "the plate's fit-window samples"))
+    except Missing as err:
+        return _gap(key, caption, str(err))
+    notes = []
     d = {"z_m": za, "p_pa": pa}
     dfit = {"z_m": zf, "p_pa": pf}
     fig, ax = plt.subplots(1, 2, constrained_layout=True, figsize=(12, 4.5))
@@ -209,8 +224,11 @@ def plate_sinkage(res, out_dir):
         for n, c in res["cases"].items():   # other plate-sinkage runs (e.g. a rate check)
             if c.get("role") != "plate_sinkage" or n == fit.get("case") or not _complete(res, n):
                 continue
-            ts, body = _series(res, n)
-            if ts is None or body is None:
+            try:
+                ts, body = files.series(n)
+            except Missing as err:
+                if not loglog:
+                    notes.append(str(err))
                 continue
             bb = ts.body(body)
             below = bb["depth"] > 0
@@ -224,7 +242,7 @@ def plate_sinkage(res, out_dir):
             a.set_title("log-log")
         a.grid(alpha=0.3, which="both")
     ax[0].legend(fontsize=8)
-    return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
+    return _drawn(key, fig, os.path.join(out_dir, f"{key}.png"), caption, notes)
 
 
 def _apollo_like(res):
@@ -243,7 +261,18 @@ def _apollo_like(res):
     return out
 
 
-def case_stages(res, out_dir, name):
+def _theory_curves(files, c, name, notes):
+    """[(set name, histories)] of a case's theory; the missing ones noted."""
+    out = []
+    for sname, th in (c.get("theory") or {}).items():
+        try:
+            out.append((sname, files.theory_histories(th, name, sname)))
+        except Missing as err:
+            notes.append(str(err))
+    return out
+
+
+def case_stages(files, out_dir, name):
     """One case: force (raw and smoothed) with the stage marks, depth with the decay fit and
     the theory histories, velocity."""
     key = f"stages_{name}"
@@ -252,13 +281,16 @@ def case_stages(res, out_dir, name):
                "penetration t_rp, "
                "end of the loading stage t_stop (first zero velocity); dashed: the two-stage "
                "theory's histories shifted to the SPH contact time; red: the decay-stage fit.")
+    res = files.res
     if not _complete(res, name):
         st = res["cases"].get(name, {}).get("status", {})
         return _gap(key, caption, f"{st.get('state')}: {st.get('reason')}")
-    ts, body = _series(res, name)
-    if ts is None:
-        return _gap(key, caption, "no timeseries.csv")
+    try:
+        ts, body = files.series(name)
+    except Missing as err:
+        return _gap(key, caption, str(err))
     c = res["cases"][name]
+    notes = []
     st = c.get("stages") or {}
     b = ts.body(body)
     t = b["time"]
@@ -269,9 +301,8 @@ def case_stages(res, out_dir, name):
     ax[1].plot(t * 1e3, b["depth"] * 1e3, color="C0", lw=1.2, label="SPH")
     ax[2].plot(t * 1e3, b["velocity_z"], color="C0", lw=1.2, label="SPH")
     t_c = st.get("contact_time_s")
-    for i, (sname, th) in enumerate((c.get("theory") or {}).items()):
-        h = theory.read_histories((th or {}).get("histories_csv"))
-        if h is None or t_c is None:
+    for i, (sname, h) in enumerate(_theory_curves(files, c, name, notes)):
+        if t_c is None:
             continue
         keep = h["time_s"] + t_c <= t[-1]       # the theory within the SPH record
         tt = (h["time_s"][keep] + t_c) * 1e3
@@ -305,7 +336,7 @@ def case_stages(res, out_dir, name):
     ax[0].set(ylabel="axial force (N)", title="axial force")
     ax[1].set(ylabel="penetration depth H (mm)", title="depth")
     ax[2].set(ylabel="vertical velocity (m/s)", title="velocity")
-    return Figure(key, _save(fig, os.path.join(out_dir, "cases", f"{key}.png")), caption)
+    return _drawn(key, fig, os.path.join(out_dir, "cases", f"{key}.png"), caption, notes)
 
 
 ENERGY_TERMS = (("plastic_dissipated_j", "plastic work"), ("viscous_dissipated_j", "viscous"),
@@ -315,7 +346,7 @@ ENERGY_TERMS = (("plastic_dissipated_j", "plastic work"), ("viscous_dissipated_j
                 ("energy_balance_error_j", "balance error"))
 
 
-def energy_partition(res, out_dir):
+def energy_partition(files, out_dir):
     """Where the body's energy went between contact and the loading-stage end (and the
     rapid-penetration end), as fractions of the contact kinetic energy."""
     key = "energy_partition"
@@ -323,6 +354,7 @@ def energy_partition(res, out_dir):
                "bar of each case, t_rp) and to the loading-stage end (right bar, t_stop): changes "
                "of the run's energy terms divided by the body's initial kinetic energy KE_0; the "
                "black mark is the body's loss (kinetic + potential) on the same scale.")
+    res = files.res
     names = [n for n, c in res["cases"].items()
              if c.get("role") != "plate_sinkage" and _complete(res, n) and c.get("stages")]
     if not names:
@@ -361,30 +393,40 @@ def energy_partition(res, out_dir):
     return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
 
 
-def energy_balance(res, out_dir):
+def energy_balance(files, out_dir):
     """Health: the energy-balance error of every run against time, relative to its E_ref."""
     key = "energy_balance"
     caption = ("Health figure: energy-balance error (sum of every energy term minus its value at "
                "release) of each run against time, divided by the run's E_ref (summary.json "
                "energy.reference_j: the body's kinetic energy at release, or the drive's work).")
+    res = files.res
     names = [n for n in res["cases"] if _complete(res, n)]
     if not names:
         return _gap(key, caption, "no complete run")
-    fig, ax = plt.subplots(constrained_layout=True, figsize=(8, 4))
+    curves, notes = [], []
     for n in names:
-        ts, _ = _series(res, n)
-        if ts is None or not ts.has("energy_balance_error_j"):
+        try:
+            ts, _ = files.series(n)
+            eref = (files.summary(n).get("energy") or {}).get("reference_j") or 1.0
+        except Missing as err:
+            notes.append(str(err))
             continue
-        with open(os.path.join(res["cases"][n]["run_dir"], "summary.json")) as f:
-            eref = (json.load(f).get("energy") or {}).get("reference_j") or 1.0
-        ax.plot(ts.time * 1e3, ts.columns["energy_balance_error_j"] / eref * 100, lw=1, label=n)
+        if not ts.has("energy_balance_error_j"):
+            notes.append(f"{n}: its time series has no energy_balance_error_j column")
+            continue
+        curves.append((n, ts.time * 1e3, ts.columns["energy_balance_error_j"] / eref * 100))
+    if not curves:
+        return _gap(key, caption, "; ".join(notes))
+    fig, ax = plt.subplots(constrained_layout=True, figsize=(8, 4))
+    for n, t_ms, err_pct in curves:
+        ax.plot(t_ms, err_pct, lw=1, label=n)
     ax.set(xlabel="time (ms)", ylabel="balance error / E_ref (%)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
+    return _drawn(key, fig, os.path.join(out_dir, f"{key}.png"), caption, notes)
 
 
-def hemisphere(res, out_dir, name):
+def hemisphere(files, out_dir, name):
     """The hemisphere drop: depth, velocity and force histories with the theory brackets."""
     key = f"hemisphere_{name}"
     caption = (f"Hemisphere drop {name} (paper §2.2, Fig. 2): penetration depth (a), velocity (b) "
@@ -393,12 +435,18 @@ def hemisphere(res, out_dir, name):
                "horizontal lines in (c): Terzaghi bearing force at the surface and at the "
                "theory's z_max, the upper bracket and the impedance bound rho c_s A v0 "
                "(first Bekker set).")
+    res = files.res
     if not _complete(res, name):
         st = res["cases"].get(name, {}).get("status", {})
         return _gap(key, caption, f"{st.get('state')}: {st.get('reason')}")
-    ts, body = _series(res, name)
+    try:
+        ts, body = files.series(name)
+    except Missing as err:
+        return _gap(key, caption, str(err))
     c = res["cases"][name]
     st = c.get("stages") or {}
+    notes = []
+    histories = dict(_theory_curves(files, c, name, notes))
     b = ts.body(body)
     t = b["time"] * 1e3
     fig, ax = plt.subplots(1, 3, constrained_layout=True, figsize=(15, 4.2))
@@ -408,7 +456,7 @@ def hemisphere(res, out_dir, name):
     t_c = st.get("contact_time_s")
     first = True
     for i, (sname, th) in enumerate((c.get("theory") or {}).items()):
-        h = theory.read_histories((th or {}).get("histories_csv"))
+        h = histories.get(sname)
         if h is not None and t_c is not None:
             keep = (h["time_s"] + t_c) * 1e3 <= t[-1]   # within the SPH record
             tt = (h["time_s"][keep] + t_c) * 1e3
@@ -433,17 +481,19 @@ def hemisphere(res, out_dir, name):
         a.set_xlim(t[0], t[-1])   # the SPH record (ms); the theory's own times are in the table
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
-    return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
+    return _drawn(key, fig, os.path.join(out_dir, f"{key}.png"), caption, notes)
 
 
-def craters(res, out_dir, group):
+def craters(files, out_dir, group):
     """Final crater profiles z(r) of a group (paper Figs. 15, 17) from crater.json."""
     key = f"craters_{group}"
     what = {"by_velocity": ("landing velocities", "15"), "by_mass": ("footpad masses", "17")}[group]
     caption = (f"Final crater profiles (azimuthal average z(r) - z_s of the final snapshot, "
                f"validation/analysis) for different {what[0]} (the paper's Fig. {what[1]}).")
+    res = files.res
     names = res["groups"].get(group) or []
-    have = [n for n in names if ((res["cases"][n].get("crater") or {}).get("profile_r_m"))]
+    have = [n for n in names if ((res["cases"][n].get("crater") or {}).get("profile_r_m"))
+            and ((res["cases"][n].get("crater") or {}).get("profile_z_m"))]
     if not have:
         return _gap(key, caption, "no crater.json with a profile in this group")
     fig, ax = plt.subplots(constrained_layout=True, figsize=(8, 4))

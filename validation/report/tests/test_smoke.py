@@ -13,7 +13,9 @@ case table, theory per set, brackets, fit, stages, energy partition, craters, he
 provenance); each case table row has the peak force of its summary.json; every <img> points
 to an existing PNG, and the figures with data exist (histories, comparisons, plate sinkage,
 stages, hemisphere, craters, the analysis PNGs); provenance names every run's commit, engine
-and precision from summary.json; no case is marked as a gap.
+and precision from summary.json; no case is marked as a gap and make_report.py warns of none;
+results.json names the runs relative to the output root (outside the repository), not by
+this machine's absolute paths.
 """
 
 import argparse
@@ -30,6 +32,8 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPORT_DIR = os.path.dirname(HERE)
 SOURCE_DIR = os.path.abspath(os.path.join(REPORT_DIR, "..", ".."))
+sys.path.insert(0, os.path.join(SOURCE_DIR, "verification", "python"))
+import result_paths  # noqa: E402
 SPH = os.environ.get("SPH_EXECUTABLE")
 SPH_THEORY = os.environ.get("SPH_THEORY_EXECUTABLE")
 KEEP = None
@@ -79,12 +83,18 @@ class Smoke(unittest.TestCase):
         self.assertIsNotNone(m, f"no table '{table_id}' in report.html")
         return m.group(1)
 
+    def run_dir(self, c):
+        return result_paths.resolved(c["run_dir"], self.res["study"]["output_root"], self.out)
+
     def test_study_ran(self):
         self.assertEqual(self.study_proc.returncode, 0, self.study_proc.stdout + self.study_proc.stderr)
         for name, c in self.res["cases"].items():
             self.assertEqual(c["status"]["state"], "complete", name)
-            self.assertTrue(os.path.isfile(os.path.join(c["run_dir"], "analysis", "crater.json")),
-                            name)
+            self.assertTrue(os.path.isfile(os.path.join(self.run_dir(c), "analysis",
+                                                        "crater.json")), name)
+            self.assertEqual(c["run_dir"], name)       # relative to the output root
+        with open(os.path.join(self.out, "study", "results.json")) as f:
+            self.assertNotIn(self.out + os.sep, f.read())
 
     def test_fit_and_theory(self):
         fit = self.res["fit"]
@@ -109,10 +119,11 @@ class Smoke(unittest.TestCase):
         for name, c in self.res["cases"].items():
             if c["role"] == "plate_sinkage":
                 continue
-            with open(os.path.join(c["run_dir"], "summary.json")) as f:
+            with open(os.path.join(self.run_dir(c), "summary.json")) as f:
                 peak = json.load(f)["bodies"][0]["peak_axial_force_n"]
             self.assertIn(f">{peak:.1f}<", rows, name)
         self.assertNotIn('class="gap"', self.table("cases"))
+        self.assertNotIn("warning:", self.rep.stderr)
 
     def test_figures(self):
         imgs = re.findall(r'<img src="([^"]+)"', self.html)
@@ -131,7 +142,7 @@ class Smoke(unittest.TestCase):
     def test_provenance(self):
         prov = self.table("provenance")
         for name, c in self.res["cases"].items():
-            with open(os.path.join(c["run_dir"], "summary.json")) as f:
+            with open(os.path.join(self.run_dir(c), "summary.json")) as f:
                 s = json.load(f)
             self.assertIn(f"<code>{s['build']['git_commit']}</code>", prov, name)
             self.assertIn(s["engine"]["name"], prov)
