@@ -23,6 +23,9 @@ STUDY_DIR = os.path.dirname(PACKAGE_DIR)                 # validation/study
 VALIDATION_DIR = os.path.dirname(STUDY_DIR)              # validation
 REPO_ROOT = os.path.dirname(VALIDATION_DIR)              # the repository
 ANALYSIS_DIR = os.path.join(VALIDATION_DIR, "analysis")  # validation/analysis (sph_analysis)
+# verification/python: result_paths, the rule for the paths written into results files
+TOOLS_PYTHON_DIR = os.path.join(REPO_ROOT, "verification", "python")
 
-if ANALYSIS_DIR not in sys.path:
-    sys.path.insert(0, ANALYSIS_DIR)
+for _p in (ANALYSIS_DIR, TOOLS_PYTHON_DIR):
+    if _p not in sys.path:
+        sys.path.insert(0, _p)

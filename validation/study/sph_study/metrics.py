@@ -19,6 +19,15 @@ def read_summary(run_dir):
         return json.load(f)
 
 
+def scene_file(summary, run_dir):
+    """The scene file the run was made from: summary.json scene.file, relative to the run
+    directory (an absolute one, as older runs wrote, is taken as it is); None if absent."""
+    f = (summary.get("scene") or {}).get("file")
+    if not isinstance(f, str) or not f:
+        return None
+    return os.path.normpath(os.path.join(run_dir, f))
+
+
 def _body_summary(summary, name=None):
     bodies = summary.get("bodies") or []
     if not bodies:
@@ -81,7 +90,7 @@ def provenance(summary, run_dir):
         "max_dt_s": steps.get("max_dt_s"),
         "wall_seconds": perf.get("wall_seconds"),
         "particle_steps_per_second": perf.get("particle_steps_per_second"),
-        "scene_file": (summary.get("scene") or {}).get("file"),
+        "scene_file": scene_file(summary, run_dir),
         "scene_name": (summary.get("scene") or {}).get("name"),
         "energy_balance_error_relative": (summary.get("energy") or {}).get("balance_error_relative"),
         "energy_balance_definition": (summary.get("energy") or {}).get("balance_error_definition"),

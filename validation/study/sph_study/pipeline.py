@@ -12,6 +12,10 @@ Outputs under OUTPUT_ROOT:
   study/bekker-fitted.yaml      the fitted Bekker set (theory.write_fitted_bekker)
   study/theory/CASE--SET.json   sph-theory impact for each case and Bekker set
   study/theory/CASE--SET-histories.csv  its stage-1/2 histories
+
+Paths in results.json, the CSV headers and the fitted set's source follow result_paths
+(verification/python): relative to the study's root (the repository's, by default) when
+inside it, else to OUTPUT_ROOT.
 """
 
 import datetime
@@ -22,6 +26,7 @@ import subprocess
 import sys
 
 import numpy as np
+import result_paths
 
 from . import REPO_ROOT, ANALYSIS_DIR
 from . import metrics, rundirs, scenes, sinkage, stages, theory
@@ -235,8 +240,9 @@ def _plate_fit(study, tools, cases_out, log):
         out.update(status="gap", reason=f"plate-sinkage run {st.state}: {st.reason}")
         return out, None
     ts = tsmod.read_run(case.run_dir)
+    run_dir = result_paths.recorded(case.run_dir, study.root, study.output_root)
     if ts is None:
-        out.update(status="gap", reason=f"{case.run_dir}: no timeseries.csv")
+        out.update(status="gap", reason=f"{run_dir}: no timeseries.csv")
         return out, None
     sc = scenes.load_scene(os.path.join(case.run_dir, "scene.resolved.yaml"))
     body = sc.body
@@ -252,10 +258,10 @@ def _plate_fit(study, tools, cases_out, log):
     all_csv = os.path.join(study.study_dir, "pressure_sinkage_all.csv")
     fit_csv = os.path.join(study.study_dir, "pressure_sinkage_fit.csv")
     sinkage.write_csv(all_csv, sm["z_m"], sm["p_pa"],
-                      [f"plate-sinkage run {case.run_dir}: every row below the surface",
+                      [f"plate-sinkage run {run_dir}: every row below the surface",
                        "z_m = z_surface - z_lowest, p_pa = F_axial / (pi b^2)"])
     sinkage.write_csv(fit_csv, sm["fit_z_m"], sm["fit_p_pa"],
-                      [f"plate-sinkage run {case.run_dir}: the fit window "
+                      [f"plate-sinkage run {run_dir}: the fit window "
                        f"{sm['window_m'][0]:.6g}-{sm['window_m'][1]:.6g} m"])
     qs = sinkage.quasi_static_numbers(v, sc.material["density_kg_m3"], sc.sound_speed_m_s)
     out.update({"status": "samples", "velocity_m_s": v, "radius_m": body.radius_m,
@@ -276,7 +282,7 @@ def _plate_fit(study, tools, cases_out, log):
         out["pressure_at_window_pa"] = p_at
         out["inertial_over_pressure_at_window_low"] = qs["inertial_pressure_pa"] / p_at[0] if p_at[0] else None
         path = os.path.join(study.study_dir, "bekker-fitted.yaml")
-        out["bekker_set"] = theory.write_fitted_bekker(path, fr, body.radius_m, case.run_dir,
+        out["bekker_set"] = theory.write_fitted_bekker(path, fr, body.radius_m, run_dir,
                                                        case.scene_ref, sm["window_m"])
         out["status"] = "ok"
         from .studyfile import BekkerSet
@@ -428,7 +434,8 @@ def _git_commit(path):
 
 def postprocess(study, tools, log=_log):
     """Everything the report needs, from the run directories (never re-running a case);
-    written to OUTPUT_ROOT/study/results.json and returned."""
+    written to OUTPUT_ROOT/study/results.json and returned as written (its paths recorded by
+    result_paths: read them back with result_paths.resolved)."""
     os.makedirs(study.study_dir, exist_ok=True)
     cached = _cached_results(study) if not tools.sph_theory else None
     if not tools.sph_theory:
@@ -501,5 +508,6 @@ def postprocess(study, tools, log=_log):
     for name, c in cases_out.items():
         if c.get("role") != "plate_sinkage" and c.get("row"):
             c["comparison"] = _comparisons(c, set_names)
+    res = result_paths.recorded_in(res, study.root, study.output_root)
     write_json(os.path.join(study.study_dir, "results.json"), res)
     return res

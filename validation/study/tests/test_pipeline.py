@@ -17,6 +17,7 @@ from tests import _paths
 from tests import synthetic
 from tests.test_sinkage import plate_ts, K, N, B
 from sph_study import pipeline, studyfile, tools
+import result_paths   # on sys.path once sph_study is imported
 
 
 def make_study(d):
@@ -92,7 +93,17 @@ class PostprocessNoTheory(unittest.TestCase):
             self.assertEqual(res["fit"]["window_m"][0], 0.01)
             self.assertNotIn("theory", c)
             with open(os.path.join(study.study_dir, "results.json")) as f:
-                self.assertEqual(json.load(f)["cases"]["v4-m1.5"]["row"]["peak_axial_force_n"], 200.0)
+                text = f.read()
+            self.assertEqual(json.loads(text)["cases"]["v4-m1.5"]["row"]["peak_axial_force_n"],
+                             200.0)
+            # paths relative to the study's root (result_paths): none of this machine's
+            self.assertNotIn(d + os.sep, text)
+            self.assertEqual(res["study"]["output_root"], "out")
+            self.assertEqual(c["run_dir"], os.path.join("out", "v4-m1.5"))
+            self.assertEqual(res["fit"]["all_csv"],
+                             os.path.join("out", "study", "pressure_sinkage_all.csv"))
+            # summary.json's scene.file is relative to the run directory
+            self.assertEqual(c["provenance"]["scene_file"], os.path.join("out", "v4-m1.5", "x.yaml"))
 
 
 @unittest.skipUnless(_paths.have(_paths.SPH_THEORY), "no sph-theory (SPH_THEORY_EXECUTABLE)")
@@ -122,7 +133,9 @@ class PostprocessWithTheory(unittest.TestCase):
                 self.assertAlmostEqual(cm["rel_diff_max_depth"],
                                        (0.02 - th["stage1_loading"]["max_depth_m"]) /
                                        th["stage1_loading"]["max_depth_m"], delta=1e-12)
-                self.assertTrue(os.path.isfile(c["theory"][sname]["histories_csv"]))
+                self.assertTrue(os.path.isfile(result_paths.resolved(
+                    c["theory"][sname]["histories_csv"], res["study"]["output_root"],
+                    study.output_root)))
             keq = res["cases"]["v4-m1.5"]["theory"]["fitted"]["bekker"]["k_eq_n_per_m_pow_n_plus_2"]
             self.assertAlmostEqual(keq / fit["fit"]["k_eq_n_per_m_pow_n_plus_2"], 1.0, delta=1e-10)
             # the v-curve at v = 4 m/s (mass 1.5) equals case v4-m1.5's theory
