@@ -19,6 +19,7 @@ Standard library only; importable as `result_paths` once verification/python is 
 """
 
 import os
+import re
 
 
 def _inside(path, root):
@@ -55,13 +56,16 @@ def recorded_in(obj, repo_root, output_root=None):
 def recorded_text(text, repo_root, output_root=None):
     """Running text (a message, a command line, a Markdown or HTML page) with every path that
     starts with the repository root, or with an output root outside the repository, written by
-    the same rule: that root and its separator are dropped."""
+    the same rule: that root and its separator are dropped, and the root itself (followed by
+    a space, a quote, a comma, a bracket or the end) becomes "."."""
     repo = os.path.abspath(repo_root)
     roots = [repo]
     if output_root and not _inside(os.path.abspath(output_root), repo):
         roots.append(os.path.abspath(output_root))
     for root in roots:
-        text = text.replace(root + os.sep, "")
+        pattern = re.escape(root) + r"(?:" + re.escape(os.sep) + r"|(?=[\s\"'`,;)<\]]|$))"
+        text = re.sub(pattern, lambda m: "" if m.group(0).endswith(os.sep) else os.curdir,
+                      text)
     return text
 
 
