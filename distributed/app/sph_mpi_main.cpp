@@ -143,12 +143,18 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
     }
   } catch (const sph::SimulationUnstable& e) {  // the initial state: every rank throws it
     if (root) {
-      directory->finish_failure(e.what());
+      // A restart not yet begun leaves its directory as it was.
+      if (!directory->untouched()) directory->finish_failure(e.what(), "watchdog");
       std::fprintf(stderr, "sph-mpi: run FAILED: %s\n", e.what());
     }
     return kExitUnstable;
   } catch (const std::exception& e) {
-    if (root) directory->finish_failure(e.what());
+    if (root && !directory->untouched()) {
+      try {
+        directory->finish_failure(e.what());
+      } catch (const std::exception&) {
+      }
+    }
     group.abort(std::string("setting up the engine: ") + e.what());
   }
 
@@ -191,12 +197,10 @@ int execute(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
                            r.message.c_str(), dir_path.c_str());
     return kExitInterrupted;
   }
-  // A continuation that could not set up leaves the directory INTERRUPTED, as it was (rank 0 knows).
-  int left_interrupted = root && directory != nullptr && directory->interrupted() ? 1 : 0;
-  MPI_Bcast(&left_interrupted, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  if (!r.completed && left_interrupted) {
-    if (root) std::fprintf(stderr, "sph-mpi: %s\nsph-mpi: %s is left INTERRUPTED, as it was\n", r.message.c_str(),
-                           dir_path.c_str());
+  // A continuation that could not set up leaves the directory as it was (every rank agrees on it).
+  if (r.status == sph::RunStatus::refused) {
+    if (root) std::fprintf(stderr, "sph-mpi: cannot restart '%s': %s\nsph-mpi: %s is left as it was\n",
+                           dir_path.c_str(), r.message.c_str(), dir_path.c_str());
     return kExitBadInput;
   }
   if (!r.completed) {
@@ -289,15 +293,6 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   }
   if (agree(group, status, message) != 0) return kExitBadInput;
   if (a.engine == "gpu" && !every_rank_has_a_gpu(mpi, group)) return kExitBadInput;
-  if (root) {
-    try {
-      directory->resume();
-    } catch (const std::exception& e) {
-      status = kExitBadInput;
-      message = "sph-mpi: cannot restart '" + dir + "': " + e.what();
-    }
-  }
-  if (agree(group, status, message) != 0) return kExitBadInput;
   if (root)
     std::fprintf(stderr, "sph-mpi: continuing '%s' from %s (step %lld, run time %.9g s) on %d ranks\n", dir.c_str(),
                  chosen.c_str(), static_cast<long long>(checkpoint.engine.step), checkpoint.engine.time_s, mpi.size());
@@ -344,27 +339,30 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
     message = std::string("sph-mpi: ") + e.what();
   }
   if (agree(group, status, message) != 0) return kExitBadInput;
-  const std::string output = a.output.empty() ? default_output_directory(scene.name) : a.output;
-  // Every rank must name the same directory (the default has the time in it: rank 0's).
-  const std::string dir_path = sph::distributed::broadcast_text(MPI_COMM_WORLD, output, 0);
   std::unique_ptr<sph::io::RunDirectory> directory;
   status = 0;
   message.clear();
   if (root) {
     try {
-      directory = std::make_unique<sph::io::RunDirectory>(sph::io::RunDirectory::create(dir_path));
+      // The default name has the time in it and a -2, -3, ... where it exists: rank 0's.
+      directory = std::make_unique<sph::io::RunDirectory>(
+          a.output.empty() ? sph::io::RunDirectory::create_unique(default_output_directory(scene.name))
+                           : sph::io::RunDirectory::create(a.output));
     } catch (const std::exception& e) {
       status = kExitBadInput;
       message = std::string("sph-mpi: ") + e.what();
     }
   }
   if (agree(group, status, message) != 0) return kExitBadInput;
+  // Every rank must name the same directory.
+  const std::string dir_path = sph::distributed::broadcast_text(MPI_COMM_WORLD, root ? directory->path() : "", 0);
   return execute(mpi, group, a, scene, dir_path, directory.get(), nullptr);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  sph::ignore_pipe_and_file_size_signals();
   sph::distributed::MpiSession mpi(&argc, &argv);
   CLI::App app{"Footpad-on-regolith SPH on several MPI ranks (the CPU or GPU engine, slab decomposition)"};
   app.require_subcommand(1);

@@ -294,8 +294,10 @@ void CpuEngine::reduce_body_forces() {
   wall_force_ = {-sums[6 * nb], -sums[6 * nb + 1], -sums[6 * nb + 2]};
 }
 
-void CpuEngine::step() {
+void CpuEngine::step(double time_limit) {
   compute_time_step();
+  const bool last = time_ + dt_ >= time_limit;
+  dt_ = step_within(time_, dt_, time_limit);
   const double dt = dt_;
   const double viscous_before = viscous_power_total_, as_before = as_power_total_;
   unstable_ = 0;
@@ -313,7 +315,7 @@ void CpuEngine::step() {
   // Trapezoidal accumulation of the pair-term powers (the kicks use the same weights).
   accumulated_.viscous_dissipated += 0.5 * dt * (viscous_before + viscous_power_total_);
   accumulated_.artificial_stress_work += 0.5 * dt * (as_before + as_power_total_);
-  time_ += dt;
+  time_ = last ? time_limit : time_ + dt;
   ++step_;
   if (unstable_ > 0 || !bodies_are_sane(bodies_, max_speed_)) fail_unstable();
 }

@@ -22,6 +22,9 @@
 // pass, and the step's sums and maxima are reduced over the subdomains.
 #include "gpu_engine_t.cuh"
 
+#include <filesystem>
+#include <system_error>
+
 namespace sph::solver {
 namespace detail {
 
@@ -324,7 +327,7 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
 }
 
 template <class Real>
-void GpuEngineT<Real>::step() {
+void GpuEngineT<Real>::step(double time_limit) {
   // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
   const double g = scene_.numerics.gravity_m_s2;
   double vmax = max_speed_, amax = max_accel_, amax_particles = max_accel_;
@@ -345,6 +348,8 @@ void GpuEngineT<Real>::step() {
   }
   double dt = scene_.numerics.cfl_number * h_ / (c0_ + vmax);
   if (amax > 0) dt = std::min(dt, scene_.numerics.force_time_step_factor * std::sqrt(h_ / amax));
+  const bool last = time_ + dt >= time_limit;
+  dt = step_within(time_, dt, time_limit);
   dt_ = dt;
   // Worst displacement of any particle this step: (|v|max + |a|max dt) dt. A sort makes its
   // cells wide enough for at least this whole step (2h + max(skin, 2.2 x this step)), so no
@@ -412,7 +417,7 @@ void GpuEngineT<Real>::step() {
   accumulated_.damping_removed += last_kick.damping_removed;
   accumulated_.viscous_dissipated += 0.5 * dt * (viscous_start + viscous_power_);
   accumulated_.artificial_stress_work += 0.5 * dt * (as_start + as_power_);
-  time_ += dt;
+  time_ = last ? time_limit : time_ + dt;
   ++step_;
   ++phases_.steps;
   phases_.sort_ms += sort_timer_.collect();
@@ -529,7 +534,21 @@ bool gpu_usable(std::string* why, int device) {
   const cudaError_t e = cudaGetDeviceCount(&count);
   if (e != cudaSuccess) {
     (void)cudaGetLastError();
-    if (why) *why = std::string("no usable CUDA device: ") + cudaGetErrorString(e);
+    // Without an NVIDIA driver the runtime answers "driver version is insufficient" (error 35),
+    // which would send a user of a machine without a GPU looking for a driver update.
+    std::error_code ec;
+    const bool driver_loaded = std::filesystem::exists("/proc/driver/nvidia/version", ec);
+    if (why) {
+      if (!driver_loaded && (e == cudaErrorInsufficientDriver || e == cudaErrorNoDevice))
+        *why = "no GPU here: no NVIDIA driver is loaded (/proc/driver/nvidia/version does not exist)";
+      else if (e == cudaErrorInsufficientDriver)
+        *why = "no usable GPU: the NVIDIA driver is older than this build's CUDA runtime (" +
+               std::string(cudaGetErrorString(e)) + "); update the driver";
+      else if (e == cudaErrorNoDevice)
+        *why = "no GPU here: the NVIDIA driver finds no CUDA device";
+      else
+        *why = std::string("no usable CUDA device: ") + cudaGetErrorString(e);
+    }
     return false;
   }
   if (count <= device) {

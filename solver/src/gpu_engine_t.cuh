@@ -86,7 +86,8 @@ class GpuEngineT final : public GpuEngine {
   GpuEngineT(const Scene& scene, const ParticleSet& particles, const GpuEngineOptions& options);
   ~GpuEngineT() override = default;
 
-  void step() override;
+  using Engine::step;
+  void step(double time_limit) override;
   StepDiagnostics diagnostics() override;
   std::vector<BodyDiagnostics> body_diagnostics() override;
   void copy_particles(ParticleSet& out) override;

@@ -336,8 +336,9 @@ TEST_F(Watchdog, ARunawayBodyStops) {
 class StopAfter final : public sph::Engine {
  public:
   StopAfter(sph::Engine& inner, std::int64_t stop_after) : inner_(inner), stop_after_(stop_after) {}
-  void step() override {
-    inner_.step();
+  using sph::Engine::step;
+  void step(double time_limit) override {
+    inner_.step(time_limit);
     if (inner_.step_count() == stop_after_) sph::request_stop(2);
   }
   sph::StepDiagnostics diagnostics() override { return inner_.diagnostics(); }
@@ -494,23 +495,36 @@ TEST_F(DriverRestart, AContinuationThatDoesNotMatchItsFilesLeavesTheRunResumable
   }
   const std::string cut_csv = read_all(run / "timeseries.csv");
   const sph::io::Checkpoint c = sph::io::read_checkpoint(sph::io::list_checkpoints(run.string()).back());
+  const std::string interrupted = read_all(run / "INTERRUPTED"), h5 = read_all(run / "timeseries.h5"),
+                    xdmf = read_all(run / "snapshots.xdmf");
   {
+    // As sph run --restart passes it: opened, not resumed. The check fails before any write.
+    sph::io::RunDirectory dir = sph::io::RunDirectory::open_unfinished(run.string());
+    const sph::RunResult r = setup.run(dir, &c);
+    EXPECT_EQ(r.status, sph::RunStatus::refused);
+    EXPECT_NE(r.message.find("the checkpoint expects"), std::string::npos) << r.message;
+    EXPECT_TRUE(dir.untouched());
+  }
+  EXPECT_FALSE(fs::exists(run / "RUNNING"));
+  EXPECT_FALSE(fs::exists(run / "FAILED"));
+  EXPECT_EQ(read_all(run / "INTERRUPTED"), interrupted) << "the files are left as they were";
+  EXPECT_EQ(read_all(run / "timeseries.csv"), cut_csv);
+  EXPECT_EQ(read_all(run / "timeseries.h5"), h5);
+  EXPECT_EQ(read_all(run / "snapshots.xdmf"), xdmf);
+  {
+    // A caller that resumed the directory first gets it back INTERRUPTED.
     sph::io::RunDirectory dir = sph::io::RunDirectory::open_unfinished(run.string());
     dir.resume();
-    const sph::RunResult r = setup.run(dir, &c);
-    EXPECT_EQ(r.status, sph::RunStatus::failed);
-    EXPECT_NE(r.message.find("the checkpoint expects"), std::string::npos) << r.message;
+    EXPECT_EQ(setup.run(dir, &c).status, sph::RunStatus::refused);
     EXPECT_TRUE(dir.interrupted());
   }
   EXPECT_TRUE(fs::exists(run / "INTERRUPTED"));
-  EXPECT_FALSE(fs::exists(run / "FAILED"));
-  EXPECT_EQ(read_all(run / "timeseries.csv"), cut_csv) << "the files are left as they were";
+  EXPECT_EQ(read_all(run / "timeseries.csv"), cut_csv);
   {
     std::ofstream fixed(run / "timeseries.csv", std::ios::binary);
     fixed << csv;
   }
   sph::io::RunDirectory dir = sph::io::RunDirectory::open_unfinished(run.string());
-  dir.resume();
   EXPECT_TRUE(setup.run(dir, &c).completed);
 }
 

@@ -73,9 +73,11 @@ def remove_run_directory(d):
 
 
 def validate_scene(sph, scene_path, timeout_s=300):
-    """(ok, message) of `sph validate SCENE`: its output, or why it could not run."""
+    """(ok, message) of `sph validate SCENE --engine none`: its output, or why it could not run.
+    The scene's own checks only: a study plans runs for machines other than this one, and each
+    run checks its engine's memory when it starts."""
     try:
-        p = subprocess.run([sph, "validate", scene_path], capture_output=True, text=True,
+        p = subprocess.run([sph, "validate", scene_path, "--engine", "none"], capture_output=True, text=True,
                            timeout=timeout_s)
     except (OSError, subprocess.TimeoutExpired) as err:
         return False, f"sph validate could not run: {err}"

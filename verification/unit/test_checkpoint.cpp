@@ -378,7 +378,8 @@ TEST_F(RestartDirectory, InterruptedRunsResumeAndLiveOnesAreRefused) {
   }
   EXPECT_TRUE(fs::exists(base_ / "run" / "INTERRUPTED"));
   EXPECT_FALSE(fs::exists(base_ / "run" / "RUNNING"));
-  EXPECT_NE(read_all(base_ / "run" / "INTERRUPTED").find("after step 7\ninterrupted 20"), std::string::npos);
+  EXPECT_NE(read_all(base_ / "run" / "INTERRUPTED").find("after step 7\nstop_reason interrupted\ninterrupted 20"),
+            std::string::npos);
   {
     sph::io::RunDirectory dir = sph::io::RunDirectory::open_unfinished(path);
     EXPECT_TRUE(fs::exists(base_ / "run" / "INTERRUPTED")) << "nothing changes before resume()";
@@ -405,9 +406,28 @@ TEST_F(RestartDirectory, CompletedFailedAndForeignDirectoriesAreRefused) {
     sph::io::RunDirectory d = sph::io::RunDirectory::create(failed);
     d.finish_failure("the disk is full");
   }
-  EXPECT_NE(refusal(failed).find("the run failed (FAILED: the disk is full)"), std::string::npos) << refusal(failed);
+  // A failed run without a checkpoint has nothing to continue from ...
+  EXPECT_NE(refusal(failed).find("the run failed (FAILED: the disk is full) before its first checkpoint"),
+            std::string::npos)
+      << refusal(failed);
+  EXPECT_NE(read_all(base_ / "failed" / "FAILED").find("the disk is full\nstop_reason failed\nfailed 20"),
+            std::string::npos);
+  // ... one with a checkpoint continues (a full disk, a lost node), and resume() takes FAILED away.
+  fs::create_directories(base_ / "failed" / "checkpoints");
+  write_all(base_ / "failed" / "checkpoints" / "checkpoint_000000000004.h5", "x");
+  write_all(base_ / "failed" / "summary.json.incomplete", "{}");
+  {
+    sph::io::RunDirectory d = sph::io::RunDirectory::open_unfinished(failed);
+    EXPECT_EQ(d.stopped(), sph::io::RunDirectory::Stopped::failed);
+    EXPECT_TRUE(d.untouched());
+    EXPECT_TRUE(fs::exists(base_ / "failed" / "FAILED")) << "nothing changes before resume()";
+    d.resume();
+    EXPECT_FALSE(fs::exists(base_ / "failed" / "FAILED"));
+    EXPECT_FALSE(fs::exists(base_ / "failed" / "summary.json.incomplete"));
+    EXPECT_TRUE(fs::exists(base_ / "failed" / "RUNNING"));
+  }
   fs::create_directories(base_ / "foreign");
-  EXPECT_NE(refusal((base_ / "foreign").string()).find("neither RUNNING nor INTERRUPTED"), std::string::npos);
+  EXPECT_NE(refusal((base_ / "foreign").string()).find("none of RUNNING, INTERRUPTED or FAILED"), std::string::npos);
 }
 
 }  // namespace

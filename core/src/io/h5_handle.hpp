@@ -39,7 +39,8 @@ class H5Handle {
   bool valid() const { return id_ >= 0; }
 
   /// Closes now and reports whether the close succeeded. Used where a failed close matters
-  /// (closing a file is when HDF5 writes its last metadata).
+  /// (closing a file is when HDF5 writes its last metadata). Never retried: after a failed
+  /// H5Fclose, HDF5 1.10 keeps a half-closed file whose second close crashes.
   bool close() {
     if (id_ < 0) return true;
     const herr_t status = Close(id_);
@@ -63,8 +64,9 @@ using H5PropList = H5Handle<H5Pclose>;
 
 /// Turns off HDF5's automatic printing of its error stack to stderr: the writers report
 /// errors as exceptions instead (with the stack's innermost message, see error_message).
-/// The setting is process-wide in HDF5; calling it repeatedly is harmless.
-inline void silence_hdf5_errors() { (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+/// The setting is process-wide in HDF5; calling it repeatedly is harmless. Its file
+/// (hdf5_library.cpp) also keeps HDF5 from closing files at exit (see there).
+void silence_hdf5_errors();
 
 /// The most specific description on HDF5's current error stack ("" if it is empty).
 inline std::string error_message() {

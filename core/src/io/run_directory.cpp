@@ -1,4 +1,5 @@
-// Run directory markers and atomic text files. See run_directory.hpp for the life cycle.
+// Run directory markers, its lock, identity and space reserve. See run_directory.hpp for the
+// life cycle.
 #include "sph/io/run_directory.hpp"
 
 #include <fcntl.h>
@@ -6,13 +7,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <climits>
-#include <fstream>
-
 #include <cerrno>
+#include <climits>
+#include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -24,90 +25,24 @@ namespace sph::io {
 namespace {
 
 [[noreturn]] void throw_errno(const std::string& path, const std::string& step, int err) {
-  throw std::runtime_error("cannot write '" + path + "': " + step + " failed: " +
-                           std::strerror(err));
+  throw std::runtime_error("cannot write '" + path + "': " + step + " failed: " + std::strerror(err));
 }
 
-// Best effort: after a rename, fsync the directory so that the new name itself survives a
-// power loss. Failure here does not make the file unreadable, so it is not an error.
-void sync_parent_directory(const fs::path& file) {
-  fs::path dir = file.parent_path();
-  if (dir.empty()) dir = ".";
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;
-  (void)::fsync(fd);
-  (void)::close(fd);
+std::string first_line_of(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+/// The run that exit() would leave RUNNING (mark_failed_at_exit).
+RunDirectory* g_current_run = nullptr;
+
+std::string with_newline(const std::string& text) {
+  return text + (text.empty() || text.back() != '\n' ? "\n" : "");
 }
 
 }  // namespace
-
-void write_text_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw_errno(path, "open '" + tmp + "'", errno);
-
-  // On any failure: close, remove the temporary, report. The target is left untouched.
-  auto abandon = [&](const std::string& step, int err) {
-    (void)::close(fd);
-    (void)::unlink(tmp.c_str());
-    throw_errno(path, step, err);
-  };
-  const char* data = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      abandon("write", errno);
-    }
-    data += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  // fsync before rename: otherwise a crash can leave the new name pointing at empty data.
-  if (::fsync(fd) != 0) abandon("fsync", errno);
-  if (::close(fd) != 0) {
-    const int err = errno;
-    (void)::unlink(tmp.c_str());
-    throw_errno(path, "close", err);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    (void)::unlink(tmp.c_str());
-    throw_errno(path, "rename from '" + tmp + "'", err);
-  }
-  sync_parent_directory(path);
-}
-
-void commit_file_atomically(const std::string& tmp, const std::string& path) {
-  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    const int err = errno;
-    (void)::unlink(tmp.c_str());
-    throw_errno(path, "open '" + tmp + "'", err);
-  }
-  if (::fsync(fd) != 0) {
-    const int err = errno;
-    (void)::close(fd);
-    (void)::unlink(tmp.c_str());
-    throw_errno(path, "fsync '" + tmp + "'", err);
-  }
-  (void)::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    (void)::unlink(tmp.c_str());
-    throw_errno(path, "rename from '" + tmp + "'", err);
-  }
-  sync_parent_directory(path);
-}
-
-std::string iso8601_utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 RunDirectory RunDirectory::create(const std::string& path) {
   if (path.empty()) throw std::runtime_error("run directory path is empty: choose an -o");
@@ -117,33 +52,39 @@ RunDirectory RunDirectory::create(const std::string& path) {
     // An existing non-empty directory may hold an older run (or anything else): refuse rather
     // than mix files or overwrite results.
     if (!fs::is_directory(status))
-      throw std::runtime_error("run directory '" + path +
-                               "' exists and is not a directory; choose another -o");
+      throw std::runtime_error("run directory '" + path + "' exists and is not a directory; choose another -o");
     if (!fs::is_empty(path, ec) || ec)
-      throw std::runtime_error("run directory '" + path +
-                               "' already exists and is not empty; choose another -o");
+      throw std::runtime_error("run directory '" + path + "' already exists and is not empty; choose another -o");
   } else {
     fs::create_directories(path, ec);
     if (ec)
-      throw std::runtime_error("cannot create run directory '" + path + "': " + ec.message() +
-                               "; choose another -o");
+      throw std::runtime_error("cannot create run directory '" + path + "': " + ec.message() + "; choose another -o");
   }
   RunDirectory dir(path);
   dir.lock();
+  // Another process may have taken the empty directory between the checks and the lock.
+  if (!fs::is_empty(path, ec) || ec)
+    throw std::runtime_error("run directory '" + path + "' was filled by another process; choose another -o");
   dir.write_running_marker();
+  dir.write_space_reserve();
+  g_current_run = &dir;  // moved on by the move constructor
   return dir;
 }
 
-namespace {
-
-std::string first_line_of(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  return line;
+RunDirectory RunDirectory::create_unique(const std::string& base) {
+  std::error_code ec;
+  const fs::path parent = fs::path(base).parent_path();
+  if (!parent.empty()) fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error("cannot create '" + parent.string() + "': " + ec.message() + "; choose an -o");
+  for (int n = 1; n <= 1000; ++n) {
+    const std::string path = n == 1 ? base : base + "-" + std::to_string(n);
+    if (::mkdir(path.c_str(), 0755) == 0) return create(path);
+    if (errno != EEXIST)
+      throw std::runtime_error("cannot create run directory '" + path + "': " + std::strerror(errno) + "; choose an -o");
+  }
+  throw std::runtime_error("cannot create run directory '" + base + "': it and " + base + "-2 to " + base +
+                           "-1000 exist; choose an -o");
 }
-
-}  // namespace
 
 RunDirectory RunDirectory::open_unfinished(const std::string& path) {
   std::error_code ec;
@@ -161,24 +102,67 @@ RunDirectory RunDirectory::open_unfinished(const std::string& path) {
   }
   if (fs::exists(dir.path_of("summary.json"), ec))
     throw RestartRefused("cannot restart '" + path + "': the run has completed (it has a summary.json); nothing to continue");
-  if (fs::exists(dir.path_of(kFailedMarker), ec))
-    throw RestartRefused("cannot restart '" + path + "': the run failed (FAILED: " +
-                         first_line_of(dir.path_of(kFailedMarker)) +
-                         "); a failed run is not continued, its results are marked .incomplete: start a new run");
-  if (!fs::exists(dir.path_of(kRunningMarker), ec) && !fs::exists(dir.path_of(kInterruptedMarker), ec))
-    throw RestartRefused("cannot restart '" + path + "': it has neither RUNNING nor INTERRUPTED, so it is not an "
-                         "unfinished run directory");
+  if (fs::exists(dir.path_of(kFailedMarker), ec)) {
+    // A failed run continues from its last checkpoint (a full disk, a killed node, ...).
+    const fs::path checkpoints = dir.path_of("checkpoints");
+    bool any = false;
+    for (const fs::directory_entry& e : fs::directory_iterator(checkpoints, ec))
+      any = any || e.path().extension() == ".h5";
+    if (!any)
+      throw RestartRefused("cannot restart '" + path + "': the run failed (FAILED: " +
+                           first_line_of(dir.path_of(kFailedMarker)) +
+                           ") before its first checkpoint, so there is nothing to continue from: start a new run");
+    dir.stopped_ = Stopped::failed;
+  } else if (fs::exists(dir.path_of(kInterruptedMarker), ec)) {
+    dir.stopped_ = Stopped::interrupted;
+  } else if (fs::exists(dir.path_of(kRunningMarker), ec)) {
+    dir.stopped_ = Stopped::killed;
+  } else {
+    throw RestartRefused("cannot restart '" + path + "': it has none of RUNNING, INTERRUPTED or FAILED, so it is not "
+                         "an unfinished run directory");
+  }
   return dir;
+}
+
+RunDirectory::RunDirectory(RunDirectory&& other) noexcept { adopt(other); }
+
+RunDirectory& RunDirectory::operator=(RunDirectory&& other) noexcept {
+  if (this != &other) {
+    release_lock();
+    if (g_current_run == this) g_current_run = nullptr;
+    adopt(other);
+  }
+  return *this;
+}
+
+void RunDirectory::adopt(RunDirectory& other) noexcept {
+  path_ = std::move(other.path_);
+  state_ = std::exchange(other.state_, State::moved_from);
+  stopped_ = other.stopped_;
+  lock_fd_ = std::exchange(other.lock_fd_, -1);
+  device_ = other.device_;
+  inode_ = other.inode_;
+  if (g_current_run == &other) g_current_run = this;
+}
+
+RunDirectory::~RunDirectory() {
+  if (g_current_run == this) g_current_run = nullptr;
+  release_lock();
 }
 
 void RunDirectory::resume() {
   require_owned("resume");
   if (state_ != State::opened) throw std::logic_error("RunDirectory::resume without open_unfinished");
+  check_still_ours();
   write_running_marker();
-  std::error_code ec;
-  fs::remove(path_of(kInterruptedMarker), ec);
-  if (ec) throw std::runtime_error("cannot remove '" + path_of(kInterruptedMarker) + "': " + ec.message());
   state_ = State::running;
+  g_current_run = this;
+  for (const char* name : {kInterruptedMarker, kFailedMarker, "summary.json.incomplete"}) {
+    std::error_code ec;
+    fs::remove(path_of(name), ec);
+    if (ec) throw std::runtime_error("cannot remove '" + path_of(name) + "': " + ec.message());
+  }
+  write_space_reserve();
 }
 
 void RunDirectory::write_running_marker() const {
@@ -186,6 +170,36 @@ void RunDirectory::write_running_marker() const {
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   write_text_file_atomically(path_of(kRunningMarker), "pid " + std::to_string(::getpid()) + "\nhost " + host +
                                                           "\nstarted " + iso8601_utc_now() + "\n");
+}
+
+void RunDirectory::write_space_reserve() noexcept {
+  // Best effort: a disk too full for the reserve is reported by the first output that fails.
+  static std::once_flag registered;
+  std::call_once(registered, [] { std::atexit(mark_failed_at_exit); });
+  const std::string path = path_of(kSpaceReserve);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return;
+  const bool ok = ::posix_fallocate(fd, 0, static_cast<off_t>(kSpaceReserveBytes)) == 0 && ::fsync(fd) == 0;
+  (void)::close(fd);
+  if (!ok) (void)::unlink(path.c_str());
+}
+
+void RunDirectory::release_space_reserve() noexcept {
+  if (state_ == State::moved_from || lock_fd_ < 0) return;
+  // Relative to the directory itself, so that a lost path is never touched.
+  (void)::unlinkat(lock_fd_, kSpaceReserve, 0);
+}
+
+void RunDirectory::mark_failed_at_exit() {
+  RunDirectory* run = g_current_run;
+  if (run == nullptr || run->state_ != State::running) return;
+  try {
+    run->finish_failure("the process exited during the run, without finishing it (a library called exit(): see the "
+                        "messages above); continue it from its last checkpoint with sph run --restart " +
+                            run->path_,
+                        "exited");
+  } catch (...) {
+  }
 }
 
 void RunDirectory::lock() {
@@ -196,7 +210,15 @@ void RunDirectory::lock() {
     (void)::close(fd);
     throw_errno(path_, "lock (another process holds it)", err);
   }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    (void)::close(fd);
+    throw_errno(path_, "fstat", err);
+  }
   lock_fd_ = fd;
+  device_ = st.st_dev;
+  inode_ = st.st_ino;
 }
 
 void RunDirectory::release_lock() noexcept {
@@ -204,9 +226,17 @@ void RunDirectory::release_lock() noexcept {
   lock_fd_ = -1;
 }
 
-std::string RunDirectory::path_of(const std::string& name) const {
-  return (fs::path(path_) / name).string();
+void RunDirectory::check_still_ours() const {
+  require_owned("check_still_ours");
+  struct stat st {};
+  const bool same = ::stat(path_.c_str(), &st) == 0 && st.st_dev == device_ && st.st_ino == inode_;
+  if (!same)
+    throw DirectoryLost("the run directory '" + path_ + "' is no longer this run's: it was " +
+                        (::access(path_.c_str(), F_OK) == 0 ? "replaced by another directory" : "removed or moved") +
+                        " while the run was going; the run stopped and wrote nothing more under that path");
 }
+
+std::string RunDirectory::path_of(const std::string& name) const { return (fs::path(path_) / name).string(); }
 
 void RunDirectory::require_owned(const char* operation) const {
   if (state_ == State::moved_from)
@@ -216,14 +246,14 @@ void RunDirectory::require_owned(const char* operation) const {
 void RunDirectory::finish_success() {
   require_owned("finish_success");
   if (state_ == State::succeeded) return;
-  if (state_ == State::failed)
-    throw std::logic_error("run directory '" + path_ + "' was already marked FAILED");
+  if (state_ == State::failed) throw std::logic_error("run directory '" + path_ + "' was already marked FAILED");
   if (state_ != State::running)
     throw std::logic_error("run directory '" + path_ + "': finish_success on a run that is not running");
+  check_still_ours();
+  release_space_reserve();
   std::error_code ec;
   fs::remove(path_of(kRunningMarker), ec);
-  if (ec)
-    throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+  if (ec) throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
   state_ = State::succeeded;
 }
 
@@ -231,29 +261,31 @@ void RunDirectory::finish_interrupted(const std::string& reason) {
   require_owned("finish_interrupted");
   if (state_ != State::running)
     throw std::logic_error("run directory '" + path_ + "': finish_interrupted on a run that is not running");
-  write_text_file_atomically(path_of(kInterruptedMarker),
-                             reason + (reason.empty() || reason.back() != '\n' ? "\n" : "") + "interrupted " +
-                                 iso8601_utc_now() + "\n");
+  check_still_ours();
+  release_space_reserve();
+  write_text_file_atomically(path_of(kInterruptedMarker), with_newline(reason) + "stop_reason interrupted\n" +
+                                                              "interrupted " + iso8601_utc_now() + "\n");
   std::error_code ec;
   fs::remove(path_of(kRunningMarker), ec);
   if (ec) throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
   state_ = State::interrupted;
 }
 
-void RunDirectory::finish_failure(const std::string& reason) {
+void RunDirectory::finish_failure(const std::string& reason, const std::string& stop_reason) {
   require_owned("finish_failure");
   if (state_ == State::failed) return;  // nested handlers: the first reason stands
   if (state_ == State::opened)
     throw std::logic_error("run directory '" + path_ + "': finish_failure before resume (the run was not touched)");
   state_ = State::failed;  // set first: a retry after a partial failure would not help
+  release_space_reserve();  // room for FAILED on a full disk
+  check_still_ours();
 
   // Every step is tried even if an earlier one failed: a half-marked failed run is worse than
   // one whose marking reports an error.
   std::vector<std::string> errors;
   try {
-    write_text_file_atomically(path_of(kFailedMarker),
-                               reason + (reason.empty() || reason.back() != '\n' ? "\n" : "") +
-                                   "failed " + iso8601_utc_now() + "\n");
+    write_text_file_atomically(path_of(kFailedMarker), with_newline(reason) + "stop_reason " + stop_reason + "\n" +
+                                                           "failed " + iso8601_utc_now() + "\n");
   } catch (const std::exception& e) {
     errors.emplace_back(e.what());
   }

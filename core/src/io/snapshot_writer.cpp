@@ -123,7 +123,7 @@ SnapshotWriter::SnapshotWriter(const std::string& run_dir)
                              "': " + ec.message());
 }
 
-SnapshotWriter SnapshotWriter::resume(const std::string& run_dir, std::size_t kept) {
+SnapshotWriter SnapshotWriter::plan_resume(const std::string& run_dir, std::size_t kept) {
   SnapshotWriter w(run_dir);
   detail::silence_hdf5_errors();
   for (std::size_t i = 0; i < kept; ++i) {
@@ -163,12 +163,33 @@ SnapshotWriter SnapshotWriter::resume(const std::string& run_dir, std::size_t ke
       later = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos &&
               std::stoull(digits) >= kept;
     }
-    if (temporary || later) {
-      std::error_code ignored;
-      fs::remove(entry.path(), ignored);
-    }
+    if (temporary || later) w.written_after_checkpoint_.push_back(entry.path().string());
   }
-  w.write_xdmf();
+  return w;
+}
+
+void SnapshotWriter::commit_resume() {
+  for (const std::string& file : written_after_checkpoint_) {
+    std::error_code ignored;
+    fs::remove(file, ignored);
+  }
+  written_after_checkpoint_.clear();
+  if (piece_ != 0) return;  // rank 0 indexes a decomposed run
+  write_xdmf();
+  std::error_code ec;
+  fs::remove(xdmf_path_ + ".incomplete", ec);
+  if (ec) throw std::runtime_error("cannot remove '" + xdmf_path_ + ".incomplete': " + ec.message());
+}
+
+SnapshotWriter SnapshotWriter::resume(const std::string& run_dir, std::size_t kept) {
+  SnapshotWriter w = plan_resume(run_dir, kept);
+  w.commit_resume();
+  return w;
+}
+
+SnapshotWriter SnapshotWriter::resume_pieces(const std::string& run_dir, std::size_t kept, int piece, int pieces) {
+  SnapshotWriter w = plan_resume_pieces(run_dir, kept, piece, pieces);
+  w.commit_resume();
   return w;
 }
 
@@ -179,7 +200,8 @@ SnapshotWriter::SnapshotWriter(const std::string& run_dir, int piece, int pieces
   pieces_ = pieces;
 }
 
-SnapshotWriter SnapshotWriter::resume_pieces(const std::string& run_dir, std::size_t kept, int piece, int pieces) {
+SnapshotWriter SnapshotWriter::plan_resume_pieces(const std::string& run_dir, std::size_t kept, int piece,
+                                                  int pieces) {
   SnapshotWriter w(run_dir, piece, pieces);
   detail::silence_hdf5_errors();
   for (std::size_t i = 0; i < kept; ++i) {
@@ -225,12 +247,8 @@ SnapshotWriter SnapshotWriter::resume_pieces(const std::string& run_dir, std::si
     const std::string digits = file.substr(9, at - 9);
     const bool later = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos &&
                        std::stoull(digits) >= kept;
-    if (temporary || later) {
-      std::error_code ignored;
-      fs::remove(entry.path(), ignored);
-    }
+    if (temporary || later) w.written_after_checkpoint_.push_back(entry.path().string());
   }
-  if (piece == 0) w.write_xdmf();
   return w;
 }
 

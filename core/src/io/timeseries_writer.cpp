@@ -1,6 +1,7 @@
 // TimeSeriesWriter: CSV + HDF5 time series. See timeseries_writer.hpp for the file layout.
 #include "sph/io/timeseries_writer.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -87,8 +88,10 @@ struct TimeSeriesWriter::Impl {
   void create_h5() {
     detail::silence_hdf5_errors();
     const std::string& f = h5_path;
-    file = detail::H5File(
-        check_id(H5Fcreate(f.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), f, "create file"));
+    // No file lock: readers may open the file while the run writes it (timeseries_writer.hpp).
+    detail::H5PropList fapl(check_id(H5Pcreate(H5P_FILE_ACCESS), f, "create file access list"));
+    check(H5Pset_file_locking(fapl.get(), false, true), f, "switch file locking off");
+    file = detail::H5File(check_id(H5Fcreate(f.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), f, "create file"));
     group = detail::H5Group(check_id(
         H5Gcreate2(file.get(), "timeseries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), f,
         "create group /timeseries"));
@@ -165,13 +168,16 @@ struct TimeSeriesWriter::Impl {
   }
 };
 
-TimeSeriesWriter::TimeSeriesWriter(const std::string& run_dir,
-                                   std::vector<TimeSeriesColumn> columns)
+TimeSeriesWriter::TimeSeriesWriter(const std::string& run_dir, std::vector<TimeSeriesColumn> columns)
+    : TimeSeriesWriter(std::move(columns), (std::filesystem::path(run_dir) / "timeseries.csv").string(),
+                       (std::filesystem::path(run_dir) / "timeseries.h5").string()) {}
+
+TimeSeriesWriter::TimeSeriesWriter(std::vector<TimeSeriesColumn> columns, std::string csv_path, std::string h5_path)
     : impl_(std::make_unique<Impl>()) {
   validate_columns(columns);
   impl_->columns = std::move(columns);
-  impl_->csv_path = (std::filesystem::path(run_dir) / "timeseries.csv").string();
-  impl_->h5_path = (std::filesystem::path(run_dir) / "timeseries.h5").string();
+  impl_->csv_path = std::move(csv_path);
+  impl_->h5_path = std::move(h5_path);
   impl_->pending.resize(impl_->columns.size());
   for (std::vector<double>& p : impl_->pending) p.reserve(kChunkRows);
   impl_->create_csv();
@@ -230,16 +236,23 @@ void TimeSeriesWriter::sync() {
   if (::fsync(::fileno(impl_->csv)) != 0) impl_->csv_error("fsync");
 }
 
-TimeSeriesWriter TimeSeriesWriter::resume(const std::string& run_dir, std::vector<TimeSeriesColumn> columns,
-                                          const std::string& step_column, double last_step,
-                                          std::size_t expected_rows) {
+TimeSeriesWriter::ResumePlan TimeSeriesWriter::plan_resume(const std::string& run_dir,
+                                                         const std::vector<TimeSeriesColumn>& columns,
+                                                         const std::string& step_column, double last_step,
+                                                         std::size_t expected_rows) {
   namespace fs = std::filesystem;
   validate_columns(columns);
   const std::string csv = (fs::path(run_dir) / "timeseries.csv").string();
-  const std::string before = csv + ".before-restart";
-  std::error_code ec;
-  const bool earlier_rebuild = fs::exists(before, ec);
-  const std::string source = earlier_rebuild ? before : csv;
+  std::string source;
+  for (const std::string& candidate : {csv + ".before-restart", csv, csv + ".incomplete"}) {
+    std::error_code ec;
+    if (fs::exists(candidate, ec)) {
+      source = candidate;
+      break;
+    }
+  }
+  if (source.empty())
+    throw std::runtime_error("cannot continue the time series: '" + csv + "' (or its .incomplete copy) is missing");
   std::ifstream in(source, std::ios::binary);
   if (!in) throw std::runtime_error("cannot continue the time series: cannot read '" + source + "'");
   std::ostringstream text_stream;
@@ -254,7 +267,8 @@ TimeSeriesWriter TimeSeriesWriter::resume(const std::string& run_dir, std::vecto
     if (columns[j].name == step_column) step_index = j;
   if (step_index == columns.size()) throw std::invalid_argument("TimeSeriesWriter::resume: no column " + step_column);
 
-  std::vector<std::vector<double>> rows;
+  ResumePlan plan;
+  plan.source = source;
   bool header_seen = false;
   std::size_t line_number = 0;
   for (std::size_t pos = 0; pos < text.size();) {
@@ -284,24 +298,65 @@ TimeSeriesWriter TimeSeriesWriter::resume(const std::string& run_dir, std::vecto
       p = next + 1;
     }
     if (row[step_index] > last_step) break;  // written after the checkpoint
-    rows.push_back(std::move(row));
+    plan.rows.push_back(std::move(row));
   }
   if (!header_seen) throw std::runtime_error("cannot continue the time series: '" + source + "' has no header line");
-  if (rows.size() != expected_rows)
-    throw std::runtime_error("cannot continue the time series: '" + source + "' holds " + std::to_string(rows.size()) +
-                             " rows up to step " + std::to_string(static_cast<long long>(last_step)) +
-                             ", the checkpoint expects " + std::to_string(expected_rows));
-  // Keep the source under the side name until the rebuilt files hold its rows.
-  if (!earlier_rebuild) {
-    fs::rename(csv, before, ec);
-    if (ec) throw std::runtime_error("cannot rename '" + csv + "' to '" + before + "': " + ec.message());
+  if (plan.rows.size() != expected_rows)
+    throw std::runtime_error("cannot continue the time series: '" + source + "' holds " +
+                             std::to_string(plan.rows.size()) + " rows up to step " +
+                             std::to_string(static_cast<long long>(last_step)) + ", the checkpoint expects " +
+                             std::to_string(expected_rows));
+  return plan;
+}
+
+TimeSeriesWriter TimeSeriesWriter::resume(const std::string& run_dir, std::vector<TimeSeriesColumn> columns,
+                                          const ResumePlan& plan) {
+  namespace fs = std::filesystem;
+  const std::string csv = (fs::path(run_dir) / "timeseries.csv").string();
+  const std::string h5 = (fs::path(run_dir) / "timeseries.h5").string();
+  std::error_code ec;
+  TimeSeriesWriter writer(std::move(columns), csv + ".tmp", h5 + ".tmp");
+  try {
+    for (const std::vector<double>& row : plan.rows) writer.append(row);
+    writer.commit_to(csv, h5);
+  } catch (...) {
+    writer.impl_->open = false;  // its files are temporaries: close them unflushed, then remove
+    writer.impl_.reset();
+    fs::remove(csv + ".tmp", ec);
+    fs::remove(h5 + ".tmp", ec);
+    throw;
   }
-  TimeSeriesWriter writer(run_dir, std::move(columns));
-  for (const std::vector<double>& row : rows) writer.append(row);
-  writer.sync();
-  fs::remove(before, ec);
-  if (ec) throw std::runtime_error("cannot remove '" + before + "': " + ec.message());
+  for (const std::string& side : {csv + ".before-restart", csv + ".incomplete", h5 + ".incomplete"}) {
+    fs::remove(side, ec);
+    if (ec) throw std::runtime_error("cannot remove '" + side + "': " + ec.message());
+  }
   return writer;
+}
+
+TimeSeriesWriter TimeSeriesWriter::resume(const std::string& run_dir, std::vector<TimeSeriesColumn> columns,
+                                          const std::string& step_column, double last_step,
+                                          std::size_t expected_rows) {
+  const ResumePlan plan = plan_resume(run_dir, columns, step_column, last_step, expected_rows);
+  return resume(run_dir, std::move(columns), plan);
+}
+
+void TimeSeriesWriter::commit_to(const std::string& csv_path, const std::string& h5_path) {
+  sync();  // both files whole and durable under their temporary names
+  Impl& m = *impl_;
+  // timeseries.h5 first: should the process die between the two renames, the old CSV (the
+  // source of a resume) still holds every row the new files hold.
+  if (std::rename(m.h5_path.c_str(), h5_path.c_str()) != 0)
+    throw std::runtime_error("cannot rename '" + m.h5_path + "' to '" + h5_path + "': " + std::strerror(errno));
+  m.h5_path = h5_path;
+  if (std::rename(m.csv_path.c_str(), csv_path.c_str()) != 0)
+    throw std::runtime_error("cannot rename '" + m.csv_path + "' to '" + csv_path + "': " + std::strerror(errno));
+  m.csv_path = csv_path;
+  const std::string dir = std::filesystem::path(csv_path).parent_path().string();
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    (void)::fsync(fd);
+    (void)::close(fd);
+  }
 }
 
 void TimeSeriesWriter::close() {

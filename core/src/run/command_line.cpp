@@ -1,5 +1,6 @@
 #include "sph/run/command_line.hpp"
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -7,6 +8,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <vector>
 
 #include "sph/run/run_driver.hpp"
 
@@ -44,6 +46,8 @@ void print_run_result(const std::string& program, const std::string& scene_name,
   std::printf("%s: finished '%s'%s in %.1f s (%.3g particle-steps/s)\n", program.c_str(), scene_name.c_str(),
               where.c_str(), summary["performance"]["wall_seconds"].get<double>(),
               summary["performance"]["particle_steps_per_second"].get<double>());
+  std::printf("  stopped (%s): %s\n", summary.value("stop_reason", std::string("?")).c_str(),
+              summary.value("stop_detail", std::string("")).c_str());
   for (const auto& b : summary["bodies"])
     std::printf("  %s: peak axial force %.2f N at t = %.2f ms; max penetration depth %.2f mm at t = %.2f ms; "
                 "final depth %.2f mm\n",
@@ -66,6 +70,46 @@ std::string restart_precision_refusal(const std::string& program, const std::str
   return program + ": cannot restart '" + dir + "' with --precision " + asked + ": its checkpoint was written by the " +
          engine + " engine in " + precision + ", which must continue it; leave out --precision (or give --precision " +
          precision + ")";
+}
+
+void ignore_pipe_and_file_size_signals() {
+  std::signal(SIGPIPE, SIG_IGN);
+  std::signal(SIGXFSZ, SIG_IGN);
+}
+
+std::string thread_start_problem(int threads) {
+  if (threads <= 1) return "";
+  // Each thread waits until all have started (or one failed), so that they are alive together.
+  struct Gate {
+    pthread_mutex_t mutex = PTHREAD_MUTEX_INITIALIZER;
+    pthread_cond_t open = PTHREAD_COND_INITIALIZER;
+    bool released = false;
+  } gate;
+  auto wait = [](void* arg) -> void* {
+    auto* g = static_cast<Gate*>(arg);
+    pthread_mutex_lock(&g->mutex);
+    while (!g->released) pthread_cond_wait(&g->open, &g->mutex);
+    pthread_mutex_unlock(&g->mutex);
+    return nullptr;
+  };
+  std::vector<pthread_t> started;
+  std::string problem;
+  for (int i = 1; i < threads; ++i) {
+    pthread_t t;
+    const int err = pthread_create(&t, nullptr, wait, &gate);
+    if (err != 0) {
+      problem = "thread " + std::to_string(i + 1) + " of " + std::to_string(threads) + " could not start (" +
+                std::strerror(err) + ")";
+      break;
+    }
+    started.push_back(t);
+  }
+  pthread_mutex_lock(&gate.mutex);
+  gate.released = true;
+  pthread_cond_broadcast(&gate.open);
+  pthread_mutex_unlock(&gate.mutex);
+  for (pthread_t t : started) pthread_join(t, nullptr);
+  return problem;
 }
 
 void install_stop_signal_handlers(const char* message) {

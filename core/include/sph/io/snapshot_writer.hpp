@@ -47,15 +47,21 @@ class SnapshotWriter {
   /// Rank `piece` of a decomposed run of `pieces` ranks (write_piece / index_pieces).
   SnapshotWriter(const std::string& run_dir, int piece, int pieces);
 
-  /// Continues the snapshots of an unfinished run (sph run --restart): keeps snapshots
-  /// 0 .. kept-1 (those written up to the checkpoint; their index entries are read back from the
-  /// files), deletes later ones and temporary files (written after the checkpoint), and rewrites
-  /// snapshots.xdmf. Throws std::runtime_error naming a kept snapshot that is missing or unreadable.
+  /// Continues the snapshots of an unfinished run (sph run --restart), first step: reads the
+  /// index entries of snapshots 0 .. kept-1 (those written up to the checkpoint) back from
+  /// their files and finds the later ones and temporary files (written after the checkpoint).
+  /// Writes nothing: a refused restart leaves the files as they were. Throws
+  /// std::runtime_error naming a kept snapshot that is missing or unreadable.
+  static SnapshotWriter plan_resume(const std::string& run_dir, std::size_t kept);
+  /// The same for rank `piece` of a decomposed run of `pieces` ranks: this rank's pieces 0 ..
+  /// kept-1 (rank 0 reads every rank's to rebuild snapshots.xdmf), this rank's later pieces and
+  /// temporary files.
+  static SnapshotWriter plan_resume_pieces(const std::string& run_dir, std::size_t kept, int piece, int pieces);
+  /// Second step: deletes what plan_resume found written after the checkpoint, rewrites
+  /// snapshots.xdmf (rank 0) and removes a failed run's snapshots.xdmf.incomplete.
+  void commit_resume();
+  /// plan_resume() and commit_resume() in one.
   static SnapshotWriter resume(const std::string& run_dir, std::size_t kept);
-  /// The same for rank `piece` of a decomposed run of `pieces` ranks: keeps this rank's pieces
-  /// 0 .. kept-1 (rank 0 reads every rank's to rebuild snapshots.xdmf), deletes this rank's later
-  /// pieces and temporary files. Throws std::runtime_error naming a kept piece that is missing
-  /// or unreadable.
   static SnapshotWriter resume_pieces(const std::string& run_dir, std::size_t kept, int piece, int pieces);
 
   /// Writes the next snapshot file and rewrites snapshots.xdmf. Returns the snapshot's path.
@@ -96,6 +102,7 @@ class SnapshotWriter {
   std::vector<Entry> entries_;
   int piece_ = 0, pieces_ = 0;       ///< decomposed run: this rank, the ranks (0: not decomposed)
   std::size_t pieces_written_ = 0;   ///< snapshots of which this rank wrote its piece
+  std::vector<std::string> written_after_checkpoint_;  ///< plan_resume: for commit_resume to delete
 };
 
 }  // namespace sph::io

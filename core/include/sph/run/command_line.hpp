@@ -24,8 +24,9 @@ double available_memory_bytes();
 std::string default_output_directory(const std::string& scene_name);
 
 /// The closing lines of a completed run on stdout: "<program>: finished '<scene>'<where> in W s
-/// (R particle-steps/s)", each body's peak axial force, maximum and final penetration depth,
-/// the energy-balance error and where summary.json is (from `summary`, the run's summary.json).
+/// (R particle-steps/s)", why it stopped (summary.json stop_reason and stop_detail), each body's
+/// peak axial force, maximum and final penetration depth, the energy-balance error and where
+/// summary.json is (from `summary`, the run's summary.json).
 void print_run_result(const std::string& program, const std::string& scene_name, const std::string& where,
                       const nlohmann::json& summary, const std::string& output_directory);
 
@@ -38,6 +39,18 @@ std::string cpu_float32_refusal(const std::string& program, const std::string& h
 /// by `engine` in `precision` (a run continues in the real type of its engine state).
 std::string restart_precision_refusal(const std::string& program, const std::string& dir, const std::string& asked,
                                       const std::string& engine, const std::string& precision);
+
+/// SIGPIPE and SIGXFSZ ignored: a run piped into `head` keeps running (its later writes to the
+/// closed pipe just fail), and a write beyond a file-size limit fails with EFBIG, which the
+/// writers report, instead of killing the process with a stale RUNNING.
+void ignore_pipe_and_file_size_signals();
+
+/// Whether `threads` threads can run at once here: starts threads - 1 threads of the default
+/// stack size (as OpenMP's runtime does), all alive together, then ends them. "" if they all
+/// started, else what failed ("thread 1235 of 4096 could not start (Resource temporarily
+/// unavailable)"). Called before a run creates its directory, so that a thread count the
+/// machine cannot start (libgomp would end the process) is refused as bad input.
+std::string thread_start_problem(int threads);
 
 /// SIGINT and SIGTERM call request_stop (run_driver.hpp) and write `message` to stderr (it
 /// must outlive the program: a string literal); the handler resets itself, so a second signal

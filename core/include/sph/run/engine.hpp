@@ -4,6 +4,7 @@
 // own storage, neighbour search, loops, reductions and time loop.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -57,13 +58,23 @@ struct StepDiagnostics {
   Vec3<double> gravity_impulse;   ///< accumulated impulse of gravity on soil and bodies
 };
 
+/// The step that ends at `time_limit` when a step of `dt` from `time` would pass it (Engine::step).
+inline double step_within(double time, double dt, double time_limit) {
+  return time + dt >= time_limit ? time_limit - time : dt;
+}
+
 class Engine {
  public:
   virtual ~Engine() = default;
-  /// One time step. Every step ends with the watchdog (watchdog.hpp): a non-finite position,
-  /// velocity, stress or density, a non-positive density, or a speed above the runaway bound
-  /// (Scene run.runaway_speed_m_s) throws SimulationUnstable naming the step and the particle.
-  virtual void step() = 0;
+  /// One time step of the stable size (SPEC 1), cut short where it would pass `time_limit`:
+  /// then the step ends with time() == time_limit exactly, so that a run stops at its end time
+  /// (and bodies are released at the end of settling) rather than up to a step after it. Every
+  /// step ends with the watchdog (watchdog.hpp): a non-finite position, velocity, stress or
+  /// density, a non-positive density, or a speed above the runaway bound (Scene
+  /// run.runaway_speed_m_s) throws SimulationUnstable naming the step and the particle.
+  virtual void step(double time_limit) = 0;
+  /// One time step of the stable size.
+  void step() { step(std::numeric_limits<double>::infinity()); }
   /// Diagnostics of the current state (computes energy reductions; not free).
   virtual StepDiagnostics diagnostics() = 0;
   /// Just the bodies' state and forces (cheap; the driver reads it every step).

@@ -55,12 +55,16 @@ enum class RunStatus {
   failed,       ///< FAILED (an error: I/O, memory, ...)
   unstable,     ///< FAILED by the watchdog (SimulationUnstable): the last checkpoint is the last good state
   interrupted,  ///< INTERRUPTED after a stop request, with a checkpoint: resumable
+  refused,      ///< a continuation that could not set up: nothing was written, the directory is as it was
 };
 
 struct RunResult {
   bool completed = false;           ///< status == completed
   RunStatus status = RunStatus::failed;
   std::string message;              ///< why it failed or stopped
+  /// What ended the run, one word (docs/OUTPUTS.md): end_time, max_steps (completed runs, also
+  /// summary.json stop_reason), interrupted, watchdog, failed, directory_lost; "" if refused.
+  std::string stop_reason;
   std::string checkpoint;           ///< the last checkpoint written or resumed from ("" if none)
   nlohmann::json summary;           ///< what summary.json holds (on success)
 };
@@ -68,9 +72,15 @@ struct RunResult {
 /// Runs the scene on the engine (or continues it, RunOptions::resume_from). Never throws for
 /// simulation failures: they are reported in RunResult, and the run directory is marked
 /// failed (no summary.json) or, after a stop request, interrupted (a checkpoint is written
-/// first; the directory can be continued with sph run --restart). A continuation that cannot
-/// set up (the time series or snapshots on disk do not match the checkpoint) returns `failed`
-/// with the directory marked interrupted again, unchanged: it stays resumable.
+/// first; the directory can be continued with sph run --restart). A run whose directory is no
+/// longer its own (removed or replaced: io::DirectoryLost) stops with `failed` and writes
+/// nothing more there.
+///
+/// To continue, pass the directory as open_unfinished() left it: the engine is restored and
+/// the time series and snapshots on disk are checked against the checkpoint first; only then is
+/// the directory resumed and its files brought back to the checkpoint. A continuation that
+/// cannot set up returns `refused` with every file as it was (a directory the caller resumed
+/// already goes back to INTERRUPTED).
 RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engine& engine, io::RunDirectory& directory,
                          const RunOptions& options);
 

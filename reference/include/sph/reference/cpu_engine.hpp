@@ -73,7 +73,8 @@ class CpuEngine final : public Engine {
   CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions options = {});
   ~CpuEngine() override;
 
-  void step() override;
+  using Engine::step;
+  void step(double time_limit) override;
   StepDiagnostics diagnostics() override;
   std::vector<BodyDiagnostics> body_diagnostics() override;
   void copy_particles(ParticleSet& out) override;
