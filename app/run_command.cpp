@@ -64,7 +64,9 @@ int run_and_report(const Scene& scene, const EngineChoice& choice, int threads, 
     else
       std::fprintf(stderr, "sph: run FAILED (%s): %s\nsph: partial outputs in %s are marked incomplete (see FAILED)%s\n",
                    r.stop_reason.c_str(), r.message.c_str(), output.c_str(),
-                   r.checkpoint.empty() ? "" : ("; continue from its last checkpoint with sph run --restart " + output).c_str());
+                   r.checkpoint.empty() || r.status == RunStatus::unstable
+                       ? ""
+                       : ("; continue from its last checkpoint with sph run --restart " + output).c_str());
     return r.status == RunStatus::unstable ? exit_status::unstable : exit_status::failed;
   } catch (const std::exception& e) {
     // Setting up the engine (memory, the GPU, the initial state): nothing was computed.

@@ -12,3 +12,8 @@ set_tests_properties(cli_restart PROPERTIES LABELS verification TIMEOUT 900)
 add_test(NAME cli_precision COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_precision_cli.py
          $<TARGET_FILE:sph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_precision PROPERTIES LABELS verification TIMEOUT 600)
+# Issue 14: faults that lost or misreported data (a full disk on a tmpfs, an orphaned run, a live
+# reader, a refused restart, a damaged checkpoint, stop reasons, unreadable input, small things).
+add_test(NAME cli_faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_cli.py $<TARGET_FILE:sph>
+         ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_faults PROPERTIES LABELS verification TIMEOUT 900)

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -199,7 +200,7 @@ TEST_F(CheckpointFile, RefusesWhatIsNotAReadableCheckpoint) {
     H5Aclose(a);
     H5Fclose(f);
   }
-  refused(good, "has format version 99; this sph reads version 1");
+  refused(good, "has format version 99; this sph reads versions 1 and 2");
   // A missing group.
   const std::string other = sph::io::write_checkpoint(base_.string(), sample_checkpoint(4), 2);
   {
@@ -208,6 +209,93 @@ TEST_F(CheckpointFile, RefusesWhatIsNotAReadableCheckpoint) {
     H5Fclose(f);
   }
   refused(other, "group /driver is missing");
+}
+
+/// `path` with the byte at `offset` flipped (every bit).
+void flip_byte(const std::string& path, std::size_t offset) {
+  std::string bytes = read_all(path);
+  ASSERT_LT(offset, bytes.size());
+  bytes[offset] = static_cast<char>(~bytes[offset]);
+  write_all(path, bytes);
+}
+
+/// Where the bytes of `value` first appear in `path`.
+template <class T>
+std::size_t offset_of(const std::string& path, const T& value) {
+  const std::string bytes = read_all(path);
+  const std::size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&value), sizeof value));
+  EXPECT_NE(at, std::string::npos) << "test bug: the value is not in the file";
+  return at == std::string::npos ? 0 : at;
+}
+
+TEST_F(CheckpointFile, OneFlippedByteAnywhereIsCaught) {
+  // A byte of an array's data, of an attribute of a group, of a root attribute, of the scene
+  // text: each read fails naming the file as damaged, where the flip used to be read silently.
+  struct Place {
+    const char* what;
+    std::function<std::size_t(const std::string&)> offset;
+    const char* message;
+  };
+  const double pi = 3.141592653589793, peak = 2081.1838, time = 1.0 / 3.0;
+  const float f32[4] = {1.5f, -2.25f, 3e-40f, 7.0f};  // the first row of sample_checkpoint's f32_2x4
+  const std::vector<Place> places = {
+      {"an array", [&](const std::string& p) { return offset_of(p, f32) + 9; }, "the data of /engine_data/f32_2x4"},
+      {"a real of the engine's own record", [&](const std::string& p) { return offset_of(p, pi) + 7; },
+       "the attributes of /engine_data"},
+      {"a real of the driver's record", [&](const std::string& p) { return offset_of(p, peak); },
+       "the attributes of /driver"},
+      {"the time (root and /engine)", [&](const std::string& p) { return offset_of(p, time) + 3; }, "is damaged"},
+      {"the scene text", [&](const std::string& p) { return read_all(p).find("scene: yes") + 7; }, "is damaged"},
+  };
+  int step = 10;
+  for (const Place& place : places) {
+    sph::io::Checkpoint c = sample_checkpoint(step++);
+    c.scene_yaml = "scene: yes\n";
+    const std::string path = sph::io::write_checkpoint((base_ / "flip").string(), c, 10);
+    ASSERT_NO_THROW((void)sph::io::read_checkpoint(path)) << place.what;
+    flip_byte(path, place.offset(path));
+    try {
+      (void)sph::io::read_checkpoint(path);
+      ADD_FAILURE() << "a flipped byte in " << place.what << " was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(place.message), std::string::npos) << place.what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(CheckpointFile, VersionOneFilesWithoutChecksumsAreStillRead) {
+  const std::string path = sph::io::write_checkpoint(base_.string(), sample_checkpoint(5), 2);
+  {
+    // What an sph before checksums wrote: version 1, no checksum attributes.
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+    const std::int64_t v = 1;
+    H5Awrite(a, H5T_NATIVE_INT64, &v);
+    H5Aclose(a);
+    H5Adelete(f, "checksum_fnv1a64");
+    for (const char* group : {"engine", "engine_data", "driver"}) {
+      const hid_t g = H5Gopen2(f, group, H5P_DEFAULT);
+      H5Adelete(g, "checksum_fnv1a64");
+      H5Gclose(g);
+    }
+    const hid_t d = H5Dopen2(f, "engine_data/u8", H5P_DEFAULT);
+    H5Adelete(d, "checksum_fnv1a64");
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  const sph::io::Checkpoint back = sph::io::read_checkpoint(path);
+  expect_same_record(back.engine.data, sample_checkpoint(5).engine.data);
+  // A version 2 file that lost a dataset's checksum is damaged.
+  const std::string v2 = sph::io::write_checkpoint(base_.string(), sample_checkpoint(6), 2);
+  {
+    const hid_t f = H5Fopen(v2.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, "engine_data/u8", H5P_DEFAULT);
+    H5Adelete(d, "checksum_fnv1a64");
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  EXPECT_THROW((void)sph::io::read_checkpoint(v2), std::runtime_error);
 }
 
 TEST(StateRecord, GettersNameTheMissingOrMismatchedEntry) {

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <utility>
 
+#include "checksum.hpp"
 #include "h5_handle.hpp"
 #include "sph/io/run_directory.hpp"
 #include "sph/io/summary_writer.hpp"
@@ -66,6 +67,36 @@ bool state_type(hid_t type, StateType& out) {
   return false;
 }
 
+/// The attribute every checksummed object carries (format version 2): on each dataset its raw
+/// bytes', on each group and on the file root its attributes' (attributes_checksum).
+constexpr const char* kChecksumAttribute = "checksum_fnv1a64";
+
+std::string array_checksum(const StateArray& a) {
+  detail::Checksum c;
+  c.add(a.bytes.data(), a.bytes.size());
+  c.add_value(a.rows);
+  c.add_value(a.columns);
+  return c.hex();
+}
+
+/// Of a record's reals, integers and texts, in name order (std::map), by their bit patterns.
+std::string attributes_checksum(const StateRecord& r) {
+  detail::Checksum c;
+  for (const auto& [key, v] : r.reals) {
+    c.add(key);
+    c.add_value(v);
+  }
+  for (const auto& [key, v] : r.integers) {
+    c.add(key);
+    c.add_value(v);
+  }
+  for (const auto& [key, v] : r.texts) {
+    c.add(key);
+    c.add(v);
+  }
+  return c.hex();
+}
+
 void write_record(hid_t parent, const char* name, const StateRecord& r, const std::string& file) {
   detail::H5Group group(check_id(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), file,
                                  std::string("create group /") + name));
@@ -81,8 +112,10 @@ void write_record(hid_t parent, const char* name, const StateRecord& r, const st
         H5Dcreate2(g, key.c_str(), file_type(a.type), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), file, op));
     if (!a.bytes.empty())
       check(H5Dwrite(ds.get(), memory_type(a.type), H5S_ALL, H5S_ALL, H5P_DEFAULT, a.bytes.data()), file, op);
+    detail::write_string_attribute(ds.get(), kChecksumAttribute, array_checksum(a), file);
     if (!ds.close()) detail::fail(file, op + " (close)");
   }
+  detail::write_string_attribute(g, kChecksumAttribute, attributes_checksum(r), file);
   if (!group.close()) detail::fail(file, std::string("close group /") + name);
 }
 
@@ -109,7 +142,9 @@ struct ReadContext {
   StateRecord* record;
   const std::string* file;
   std::string group;
-  std::string error;  // the first failure (HDF5 iteration callbacks cannot throw)
+  std::string error;     // the first failure (HDF5 iteration callbacks cannot throw)
+  std::string checksum;  // the object's stored kChecksumAttribute ("" if none: format version 1)
+  bool require_checksums = false;  // format version 2: every dataset must carry its checksum
 };
 
 herr_t read_attribute(hid_t location, const char* name, const H5A_info_t*, void* data) {
@@ -131,7 +166,12 @@ herr_t read_attribute(hid_t location, const char* name, const H5A_info_t*, void*
         ctx->record->integers[name] = v;
         break;
       }
-      case H5T_STRING: ctx->record->texts[name] = read_string(attr.get(), *ctx->file, op); break;
+      case H5T_STRING:
+        if (std::strcmp(name, kChecksumAttribute) == 0)
+          ctx->checksum = read_string(attr.get(), *ctx->file, op);
+        else
+          ctx->record->texts[name] = read_string(attr.get(), *ctx->file, op);
+        break;
       default: break;  // not something a record writes: ignored
     }
   } catch (const std::exception& e) {
@@ -162,6 +202,15 @@ herr_t read_dataset(hid_t group, const char* name, const H5L_info_t*, void* data
     a.bytes.resize(a.rows * a.columns * size_of(a.type));
     if (!a.bytes.empty())
       check(H5Dread(ds.get(), memory_type(a.type), H5S_ALL, H5S_ALL, H5P_DEFAULT, a.bytes.data()), *ctx->file, op);
+    if (H5Aexists(ds.get(), kChecksumAttribute) > 0) {
+      detail::H5Attribute stored(check_id(H5Aopen(ds.get(), kChecksumAttribute, H5P_DEFAULT), *ctx->file, op));
+      if (read_string(stored.get(), *ctx->file, op) != array_checksum(a))
+        throw std::runtime_error("checkpoint '" + *ctx->file + "' is damaged: the data of " + ctx->group + "/" + name +
+                                 " do not match their checksum");
+    } else if (ctx->require_checksums) {
+      throw std::runtime_error("checkpoint '" + *ctx->file + "' is damaged: " + ctx->group + "/" + name +
+                               " has no checksum");
+    }
     ctx->record->arrays[name] = std::move(a);
   } catch (const std::exception& e) {
     ctx->error = e.what();
@@ -170,18 +219,22 @@ herr_t read_dataset(hid_t group, const char* name, const H5L_info_t*, void* data
   return 0;
 }
 
-StateRecord read_record(hid_t file_id, const char* name, const std::string& file) {
+StateRecord read_record(hid_t file_id, const char* name, const std::string& file, bool checksummed) {
   StateRecord r;
   r.source = file + ":/" + name;
   const std::string op = std::string("open group /") + name;
   if (H5Lexists(file_id, name, H5P_DEFAULT) <= 0)
     throw std::runtime_error("'" + file + "' is not a complete checkpoint: group /" + name + " is missing");
   detail::H5Group group(check_id(H5Gopen2(file_id, name, H5P_DEFAULT), file, op));
-  ReadContext ctx{&r, &file, std::string("/") + name, ""};
+  ReadContext ctx{&r, &file, std::string("/") + name, "", "", false};
   hsize_t index = 0;
   if (H5Aiterate2(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, read_attribute, &ctx) < 0)
     throw std::runtime_error(ctx.error.empty() ? "HDF5 error in '" + file + "': reading the attributes of /" + name
                                                : ctx.error);
+  if (checksummed && ctx.checksum != attributes_checksum(r))
+    throw std::runtime_error("checkpoint '" + file + "' is damaged: the attributes of /" + std::string(name) +
+                             (ctx.checksum.empty() ? " have no checksum" : " do not match their checksum"));
+  ctx.require_checksums = checksummed;
   index = 0;
   if (H5Literate(group.get(), H5_INDEX_NAME, H5_ITER_INC, &index, read_dataset, &ctx) < 0)
     throw std::runtime_error(ctx.error.empty() ? "HDF5 error in '" + file + "': reading the datasets of /" + name
@@ -232,17 +285,23 @@ std::string write_checkpoint(const std::string& run_dir, const Checkpoint& c, in
   try {
     detail::H5File file(check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp, "create"));
     const hid_t f = file.get();
-    detail::write_string_attribute(f, "format", kCheckpointFormat, tmp);
-    detail::write_int64_attribute(f, "format_version", kCheckpointFormatVersion, tmp);
-    detail::write_int64_attribute(f, "step", c.engine.step, tmp);
-    detail::write_double_attribute(f, "time_s", c.engine.time_s, tmp);
-    detail::write_string_attribute(f, "engine", c.engine.engine, tmp);
-    detail::write_string_attribute(f, "precision", c.engine.precision, tmp);
-    detail::write_int64_attribute(f, "particle_count", static_cast<std::int64_t>(c.engine.particle_count), tmp);
-    detail::write_string_attribute(f, "written_utc", iso8601_utc_now(), tmp);
-    detail::write_string_attribute(f, "build_commit", build_commit(), tmp);
-    detail::write_string_attribute(f, "scene_hash", text_hash(c.scene_yaml), tmp);
-    detail::write_string_attribute(f, "scene_yaml", c.scene_yaml, tmp);
+    // The root attributes, as a record: written one by one, checksummed together.
+    StateRecord root;
+    root.set_text("format", kCheckpointFormat);
+    root.set_integer("format_version", kCheckpointFormatVersion);
+    root.set_integer("step", c.engine.step);
+    root.set_real("time_s", c.engine.time_s);
+    root.set_text("engine", c.engine.engine);
+    root.set_text("precision", c.engine.precision);
+    root.set_integer("particle_count", static_cast<std::int64_t>(c.engine.particle_count));
+    root.set_text("written_utc", iso8601_utc_now());
+    root.set_text("build_commit", build_commit());
+    root.set_text("scene_hash", text_hash(c.scene_yaml));
+    root.set_text("scene_yaml", c.scene_yaml);
+    for (const auto& [key, v] : root.reals) detail::write_double_attribute(f, key, v, tmp);
+    for (const auto& [key, v] : root.integers) detail::write_int64_attribute(f, key, v, tmp);
+    for (const auto& [key, v] : root.texts) detail::write_string_attribute(f, key, v, tmp);
+    detail::write_string_attribute(f, kChecksumAttribute, attributes_checksum(root), tmp);
     write_record(f, "engine", c.engine.common_record(), tmp);
     write_record(f, "engine_data", c.engine.data, tmp);
     write_record(f, "driver", c.driver, tmp);
@@ -271,21 +330,28 @@ Checkpoint read_checkpoint(const std::string& path) {
     throw std::runtime_error("cannot read checkpoint '" + path + "': not an HDF5 file or damaged (" +
                              detail::error_message() + ")");
   StateRecord root;
+  std::string root_checksum;
   {
-    ReadContext ctx{&root, &path, "", ""};
+    ReadContext ctx{&root, &path, "", "", "", false};
     hsize_t index = 0;
     if (H5Aiterate2(file.get(), H5_INDEX_NAME, H5_ITER_INC, &index, read_attribute, &ctx) < 0)
       throw std::runtime_error(ctx.error.empty() ? "cannot read the attributes of checkpoint '" + path + "'"
                                                  : ctx.error);
+    root_checksum = ctx.checksum;
   }
   root.source = path;
   if (root.texts.count("format") == 0 || root.texts.at("format") != kCheckpointFormat)
     throw std::runtime_error("'" + path + "' is not a footpad-sph checkpoint (no format attribute '" +
                              kCheckpointFormat + "')");
   const std::int64_t version = root.integer("format_version");
-  if (version != kCheckpointFormatVersion)
+  if (version != kCheckpointFormatVersion && version != 1)
     throw std::runtime_error("checkpoint '" + path + "' has format version " + std::to_string(version) +
-                             "; this sph reads version " + std::to_string(kCheckpointFormatVersion));
+                             "; this sph reads versions 1 and " + std::to_string(kCheckpointFormatVersion));
+  // Version 2 carries checksums, all verified; version 1 (before them) is read as it is.
+  const bool checksummed = version >= 2;
+  if (checksummed && root_checksum != attributes_checksum(root))
+    throw std::runtime_error("checkpoint '" + path + "' is damaged: its root attributes " +
+                             (root_checksum.empty() ? "have no checksum" : "do not match their checksum"));
   Checkpoint c;
   c.path = path;
   c.scene_yaml = root.text("scene_yaml");
@@ -294,9 +360,9 @@ Checkpoint read_checkpoint(const std::string& path) {
   c.build_commit = root.text("build_commit");
   if (text_hash(c.scene_yaml) != c.scene_hash)
     throw std::runtime_error("checkpoint '" + path + "' is damaged: its scene text does not match its scene_hash");
-  StateRecord common = read_record(file.get(), "engine", path);
-  StateRecord data = read_record(file.get(), "engine_data", path);
-  c.driver = read_record(file.get(), "driver", path);
+  StateRecord common = read_record(file.get(), "engine", path, checksummed);
+  StateRecord data = read_record(file.get(), "engine_data", path, checksummed);
+  c.driver = read_record(file.get(), "driver", path, checksummed);
   c.engine = EngineState::from_records(common, std::move(data));
   if (c.engine.step != root.integer("step"))
     throw std::runtime_error("checkpoint '" + path + "' is damaged: its step attributes disagree");

@@ -103,7 +103,16 @@ RunDirectory RunDirectory::open_unfinished(const std::string& path) {
   if (fs::exists(dir.path_of("summary.json"), ec))
     throw RestartRefused("cannot restart '" + path + "': the run has completed (it has a summary.json); nothing to continue");
   if (fs::exists(dir.path_of(kFailedMarker), ec)) {
-    // A failed run continues from its last checkpoint (a full disk, a killed node, ...).
+    // A failed run continues from its last checkpoint (a full disk, a killed node, ...), but not
+    // one the watchdog stopped: with the same scene it would take the same steps and stop again.
+    std::ifstream failed(dir.path_of(kFailedMarker));
+    for (std::string line; std::getline(failed, line);)
+      if (line == "stop_reason watchdog")
+        throw RestartRefused("cannot restart '" + path + "': the run failed (FAILED: " +
+                             first_line_of(dir.path_of(kFailedMarker)) +
+                             ") because the watchdog stopped it; continued with the same scene it would take the same "
+                             "steps and stop there again: start a new run with a changed scene (e.g. a smaller "
+                             "numerics.cfl_number)");
     const fs::path checkpoints = dir.path_of("checkpoints");
     bool any = false;
     for (const fs::directory_entry& e : fs::directory_iterator(checkpoints, ec))

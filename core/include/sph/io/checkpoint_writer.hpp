@@ -20,6 +20,13 @@
 // In each group, reals, integers and texts are attributes (float64, int64, UTF-8 string) and
 // arrays are datasets of their own type (1-D for one column, else rows x columns).
 //
+// Checksums (format version 2): every dataset carries checksum_fnv1a64, the checksum of its raw
+// bytes and shape, and the root and every group carry one of their attributes (names and values
+// in name order); 64-bit FNV-1a over words (io/checksum.hpp), 16 hex digits. read_checkpoint
+// verifies all of them, so one flipped byte anywhere in the data or the attributes makes the file
+// "damaged" and a restart falls back to the checkpoint before it, with a warning. Version 1 files
+// (no checksums) are still read.
+//
 // Atomic: a checkpoint is written as `<name>.tmp`, closed, fsync'ed and renamed, and the
 // directory is fsync'ed, so a checkpoint under its final name is always complete, even after a
 // SIGKILL or a power loss in the middle of writing one. After each new checkpoint only the
@@ -33,7 +40,7 @@
 namespace sph::io {
 
 inline constexpr const char* kCheckpointFormat = "footpad-sph checkpoint";
-inline constexpr std::int64_t kCheckpointFormatVersion = 1;
+inline constexpr std::int64_t kCheckpointFormatVersion = 2;
 
 struct Checkpoint {
   std::string scene_yaml;       ///< resolved_scene_yaml() of the run's scene
@@ -53,7 +60,8 @@ std::string checkpoint_name(std::int64_t step);
 std::string write_checkpoint(const std::string& run_dir, const Checkpoint& c, int keep);
 
 /// Reads a checkpoint file. Throws std::runtime_error naming the file and what is wrong: not a
-/// checkpoint, another format version, a missing entry, an HDF5 error (e.g. a damaged file).
+/// checkpoint, another format version, a missing entry, a checksum that does not match ("is
+/// damaged"), an HDF5 error (e.g. a truncated file).
 Checkpoint read_checkpoint(const std::string& path);
 
 /// The checkpoint files of a run directory, oldest (lowest step) first; temporary files and

@@ -24,8 +24,8 @@
 //                     is resumable from its last checkpoint. A call of exit() during the run (a
 //                     library giving up, e.g. libgomp unable to start its threads) marks it FAILED.
 //   open_unfinished() + resume()   sph run --restart: an INTERRUPTED run, a RUNNING one whose
-//                     process is gone (its lock is free), or a FAILED one with a checkpoint runs
-//                     again. open_unfinished() changes nothing; resume() writes `RUNNING` (this
+//                     process is gone (its lock is free), or a FAILED one with a checkpoint (but not
+//                     the watchdog's) runs again. open_unfinished() changes nothing; resume() writes `RUNNING` (this
 //                     pid), then removes `INTERRUPTED`, `FAILED` and `summary.json.incomplete`.
 //
 // The directory is the one create() or open_unfinished() found: its identity (device, inode) is
@@ -71,8 +71,8 @@ class RunDirectory {
   /// Opens an unfinished run for `sph run --restart` and takes its lock; nothing in the
   /// directory changes until resume(). Throws RestartRefused, saying why, for a missing
   /// directory, a completed run (summary.json), one that is still running (its lock is held:
-  /// the pid in RUNNING), a failed one without a checkpoint, and a directory without RUNNING,
-  /// INTERRUPTED or FAILED (not a run's).
+  /// the pid in RUNNING), a failed one without a checkpoint or stopped by the watchdog (it would
+  /// stop again), and a directory without RUNNING, INTERRUPTED or FAILED (not a run's).
   static RunDirectory open_unfinished(const std::string& path);
 
   RunDirectory(RunDirectory&& other) noexcept;
