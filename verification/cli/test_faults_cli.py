@@ -177,6 +177,21 @@ with tempfile.TemporaryDirectory() as tmp:
         check(xdmf.count("<Time ") == len(os.listdir(os.path.join(shared, "snapshots"))),
               "the snapshot index lists the new run's snapshots only")
 
+    # The same with the folder moved away instead of removed: the orphan marks the moved folder.
+    moved = os.path.join(tmp, "moved")
+    first = start("run", orphan_scene, "-o", shared + "2", "--engine", "cpu", "-q")
+    if check(wait_for_checkpoint_after(shared + "2", first, 0), "moved: the first run is going"):
+        os.rename(shared + "2", moved)
+        second = start("run", orphan_scene, "-o", shared + "2", "--engine", "cpu", "-q")
+        first.communicate()
+        second.communicate()
+        failed = read(os.path.join(moved, "FAILED")) if os.path.exists(os.path.join(moved, "FAILED")) else ""
+        check(first.returncode == 1 and "stop_reason directory_lost" in failed and
+              not os.path.exists(os.path.join(moved, "RUNNING")),
+              "moved: the orphan marks its moved folder FAILED (directory_lost): " + failed[:200])
+        check(second.returncode == 0 and not os.path.exists(os.path.join(shared + "2", "FAILED")) and
+              summary_numbers(shared + "2") == want, "moved: the new run at the old path is untouched")
+
     # ---- A live reader, and a restart with the reader holding the file open.
     try:
         import h5py

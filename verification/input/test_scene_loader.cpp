@@ -49,7 +49,7 @@ TEST(SceneShipped, EveryShippedSceneLoads) {
       ++n;
     }
   }
-  EXPECT_EQ(n, 15u);  // 7 paper cases + hemisphere, 4 small, 3 tiny
+  EXPECT_EQ(n, 16u);  // 7 paper cases + hemisphere, 4 small, 4 tiny
 }
 
 TEST(SceneShipped, PaperCasesAreTable3) {

@@ -35,15 +35,17 @@ void sync_parent_directory(const fs::path& file) {
 
 }  // namespace
 
-void write_text_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+void write_text_file_atomically_at(int dir_fd, const std::string& name, const std::string& text,
+                                   const std::string& shown_path) {
+  const std::string& path = shown_path;
+  const std::string tmp = name + ".tmp";
+  const int fd = ::openat(dir_fd, tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw_errno(path, "open '" + tmp + "'", errno);
 
   // On any failure: close, remove the temporary, report. The target is left untouched.
   auto abandon = [&](const std::string& step, int err) {
     (void)::close(fd);
-    (void)::unlink(tmp.c_str());
+    (void)::unlinkat(dir_fd, tmp.c_str(), 0);
     throw_errno(path, step, err);
   };
   const char* data = text.data();
@@ -61,15 +63,22 @@ void write_text_file_atomically(const std::string& path, const std::string& text
   if (::fsync(fd) != 0) abandon("fsync", errno);
   if (::close(fd) != 0) {
     const int err = errno;
-    (void)::unlink(tmp.c_str());
+    (void)::unlinkat(dir_fd, tmp.c_str(), 0);
     throw_errno(path, "close", err);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::renameat(dir_fd, tmp.c_str(), dir_fd, name.c_str()) != 0) {
     const int err = errno;
-    (void)::unlink(tmp.c_str());
+    (void)::unlinkat(dir_fd, tmp.c_str(), 0);
     throw_errno(path, "rename from '" + tmp + "'", err);
   }
-  sync_parent_directory(path);
+  if (dir_fd == AT_FDCWD)
+    sync_parent_directory(name);
+  else
+    (void)::fsync(dir_fd);  // best effort, as sync_parent_directory
+}
+
+void write_text_file_atomically(const std::string& path, const std::string& text) {
+  write_text_file_atomically_at(AT_FDCWD, path, text, path);
 }
 
 void commit_file_atomically(const std::string& tmp, const std::string& path) {

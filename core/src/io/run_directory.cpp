@@ -42,6 +42,12 @@ std::string with_newline(const std::string& text) {
   return text + (text.empty() || text.back() != '\n' ? "\n" : "");
 }
 
+/// Removes `name` from the open directory `dir_fd`; "" or the error (a missing file is none).
+std::string remove_at(int dir_fd, const std::string& name, const std::string& shown) {
+  if (::unlinkat(dir_fd, name.c_str(), 0) == 0 || errno == ENOENT) return "";
+  return "cannot remove '" + shown + "': " + std::strerror(errno);
+}
+
 }  // namespace
 
 RunDirectory RunDirectory::create(const std::string& path) {
@@ -166,31 +172,34 @@ void RunDirectory::resume() {
   write_running_marker();
   state_ = State::running;
   g_current_run = this;
-  for (const char* name : {kInterruptedMarker, kFailedMarker, "summary.json.incomplete"}) {
-    std::error_code ec;
-    fs::remove(path_of(name), ec);
-    if (ec) throw std::runtime_error("cannot remove '" + path_of(name) + "': " + ec.message());
-  }
+  for (const char* name : {kInterruptedMarker, kFailedMarker, "summary.json.incomplete"})
+    if (const std::string error = remove_at(lock_fd_, name, path_of(name)); !error.empty())
+      throw std::runtime_error(error);
   write_space_reserve();
+}
+
+// The markers are written, renamed and removed relative to the directory's descriptor: they
+// reach this run's directory wherever it is, never another one made at its old path.
+void RunDirectory::write_marker(const char* name, const std::string& text) const {
+  write_text_file_atomically_at(lock_fd_, name, text, path_of(name));
 }
 
 void RunDirectory::write_running_marker() const {
   char host[HOST_NAME_MAX + 1] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-  write_text_file_atomically(path_of(kRunningMarker), "pid " + std::to_string(::getpid()) + "\nhost " + host +
-                                                          "\nstarted " + iso8601_utc_now() + "\n");
+  write_marker(kRunningMarker, "pid " + std::to_string(::getpid()) + "\nhost " + host + "\nstarted " +
+                                   iso8601_utc_now() + "\n");
 }
 
 void RunDirectory::write_space_reserve() noexcept {
   // Best effort: a disk too full for the reserve is reported by the first output that fails.
   static std::once_flag registered;
   std::call_once(registered, [] { std::atexit(mark_failed_at_exit); });
-  const std::string path = path_of(kSpaceReserve);
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int fd = ::openat(lock_fd_, kSpaceReserve, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return;
   const bool ok = ::posix_fallocate(fd, 0, static_cast<off_t>(kSpaceReserveBytes)) == 0 && ::fsync(fd) == 0;
   (void)::close(fd);
-  if (!ok) (void)::unlink(path.c_str());
+  if (!ok) (void)::unlinkat(lock_fd_, kSpaceReserve, 0);
 }
 
 void RunDirectory::release_space_reserve() noexcept {
@@ -235,11 +244,14 @@ void RunDirectory::release_lock() noexcept {
   lock_fd_ = -1;
 }
 
+bool RunDirectory::still_ours() const {
+  struct stat st {};
+  return ::stat(path_.c_str(), &st) == 0 && st.st_dev == device_ && st.st_ino == inode_;
+}
+
 void RunDirectory::check_still_ours() const {
   require_owned("check_still_ours");
-  struct stat st {};
-  const bool same = ::stat(path_.c_str(), &st) == 0 && st.st_dev == device_ && st.st_ino == inode_;
-  if (!same)
+  if (!still_ours())
     throw DirectoryLost("the run directory '" + path_ + "' is no longer this run's: it was " +
                         (::access(path_.c_str(), F_OK) == 0 ? "replaced by another directory" : "removed or moved") +
                         " while the run was going; the run stopped and wrote nothing more under that path");
@@ -260,9 +272,8 @@ void RunDirectory::finish_success() {
     throw std::logic_error("run directory '" + path_ + "': finish_success on a run that is not running");
   check_still_ours();
   release_space_reserve();
-  std::error_code ec;
-  fs::remove(path_of(kRunningMarker), ec);
-  if (ec) throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+  if (const std::string error = remove_at(lock_fd_, kRunningMarker, path_of(kRunningMarker)); !error.empty())
+    throw std::runtime_error(error);
   state_ = State::succeeded;
 }
 
@@ -272,11 +283,10 @@ void RunDirectory::finish_interrupted(const std::string& reason) {
     throw std::logic_error("run directory '" + path_ + "': finish_interrupted on a run that is not running");
   check_still_ours();
   release_space_reserve();
-  write_text_file_atomically(path_of(kInterruptedMarker), with_newline(reason) + "stop_reason interrupted\n" +
-                                                              "interrupted " + iso8601_utc_now() + "\n");
-  std::error_code ec;
-  fs::remove(path_of(kRunningMarker), ec);
-  if (ec) throw std::runtime_error("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+  write_marker(kInterruptedMarker,
+               with_newline(reason) + "stop_reason interrupted\n" + "interrupted " + iso8601_utc_now() + "\n");
+  if (const std::string error = remove_at(lock_fd_, kRunningMarker, path_of(kRunningMarker)); !error.empty())
+    throw std::runtime_error(error);
   state_ = State::interrupted;
 }
 
@@ -287,32 +297,29 @@ void RunDirectory::finish_failure(const std::string& reason, const std::string& 
     throw std::logic_error("run directory '" + path_ + "': finish_failure before resume (the run was not touched)");
   state_ = State::failed;  // set first: a retry after a partial failure would not help
   release_space_reserve();  // room for FAILED on a full disk
-  check_still_ours();
+  // A directory that is no longer at its path (moved, or removed) is marked where it is, through
+  // its descriptor; one that was removed cannot be, which is no error of the marking.
+  const bool lost = !still_ours();
 
   // Every step is tried even if an earlier one failed: a half-marked failed run is worse than
   // one whose marking reports an error.
   std::vector<std::string> errors;
   try {
-    write_text_file_atomically(path_of(kFailedMarker), with_newline(reason) + "stop_reason " + stop_reason + "\n" +
-                                                           "failed " + iso8601_utc_now() + "\n");
+    write_marker(kFailedMarker,
+                 with_newline(reason) + "stop_reason " + stop_reason + "\n" + "failed " + iso8601_utc_now() + "\n");
   } catch (const std::exception& e) {
     errors.emplace_back(e.what());
   }
   for (const char* name : kIncompleteOnFailure) {
-    const std::string from = path_of(name);
-    std::error_code ec;
-    if (!fs::exists(from, ec)) continue;
-    fs::rename(from, from + ".incomplete", ec);
-    if (ec) errors.push_back("cannot rename '" + from + "': " + ec.message());
+    const std::string to = std::string(name) + ".incomplete";
+    if (::renameat(lock_fd_, name, lock_fd_, to.c_str()) != 0 && errno != ENOENT)
+      errors.push_back("cannot rename '" + path_of(name) + "': " + std::strerror(errno));
   }
   // RUNNING goes last: while it is there a reader does not trust the directory's contents.
-  std::error_code ec;
-  fs::remove(path_of(kInterruptedMarker), ec);
-  if (ec) errors.push_back("cannot remove '" + path_of(kInterruptedMarker) + "': " + ec.message());
-  fs::remove(path_of(kRunningMarker), ec);
-  if (ec) errors.push_back("cannot remove '" + path_of(kRunningMarker) + "': " + ec.message());
+  for (const char* name : {kInterruptedMarker, kRunningMarker})
+    if (const std::string error = remove_at(lock_fd_, name, path_of(name)); !error.empty()) errors.push_back(error);
 
-  if (!errors.empty()) {
+  if (!errors.empty() && !lost) {
     std::string text = "marking run '" + path_ + "' as failed:";
     for (const std::string& e : errors) text += " " + e + ";";
     throw std::runtime_error(text);

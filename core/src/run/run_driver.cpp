@@ -466,14 +466,8 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     }
     std::ostringstream msg;
     msg << e.what() << " (at step " << engine.step_count() << ", run time " << engine.time() << " s)";
-    if (lost) {
-      // Nothing may be written under the path any more: no FAILED, no renames.
-      result.message = msg.str();
-      series.reset();
-      snapshots.reset();
-      return result;
-    }
-    mark_failed(msg.str(), "failed");
+    // A lost directory is marked where it went, if anywhere (finish_failure uses its descriptor).
+    mark_failed(msg.str(), lost ? "directory_lost" : "failed");
   }
   return result;
 }

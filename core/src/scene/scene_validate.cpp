@@ -1,6 +1,7 @@
 // Range and cross-field rules of a Scene (data/scenes/README.md lists them with their
 // sources), the SceneError report, and the message helpers shared with the loader.
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -290,35 +291,39 @@ void check_body_fields(Checker& c, const Scene& s, std::size_t i) {
     c.fail(k("height_m"), "value " + format_number(b.height_m) +
                               " is shorter than the hemispherical nose; allowed: diameter_m/2 = " +
                               format_approx(0.5 * b.diameter_m) + " <= height_m <= " + format_number(kBodyLength.hi));
-  // Vertical motion integrates only v_z (rigid_body.hpp kick()); other components would be dropped.
-  if (b.motion == BodyMotion::vertical && c.ok(k("motion"))) {
-    if (c.ok(k("velocity_m_s")) && (b.velocity_m_s[0] != 0.0 || b.velocity_m_s[1] != 0.0))
-      c.fail(k("velocity_m_s"), "motion: vertical moves along z only; allowed: velocity_m_s = [0, 0, vz] "
-                                "(use motion: free for a horizontal velocity)");
-    if (c.ok(k("angular_velocity_rad_s")) &&
-        (b.angular_velocity_rad_s[0] != 0.0 || b.angular_velocity_rad_s[1] != 0.0 ||
-         b.angular_velocity_rad_s[2] != 0.0))
-      c.fail(k("angular_velocity_rad_s"), "motion: vertical does not rotate; allowed: angular_velocity_rad_s = "
-                                          "[0, 0, 0] (use motion: free to spin the body)");
+  // What each motion leaves of the initial velocities (rigid_body.hpp kick() and drift()): a
+  // component it would drop without a word must be zero.
+  struct MotionRule {
+    BodyMotion motion;
+    std::array<bool, 3> velocity_kept;  ///< of velocity_m_s; the angular velocity is kept by free only
+    const char* velocity_message;
+    const char* spin_message;
+  };
+  static const MotionRule rules[] = {
+      {BodyMotion::vertical, {false, false, true},
+       "motion: vertical moves along z only; allowed: velocity_m_s = [0, 0, vz] (use motion: free for a horizontal "
+       "velocity)",
+       "motion: vertical does not rotate; allowed: angular_velocity_rad_s = [0, 0, 0] (use motion: free to spin the "
+       "body)"},
+      {BodyMotion::fixed, {false, false, false},
+       "motion: fixed does not move; allowed: velocity_m_s = [0, 0, 0] (use motion: vertical, free or prescribed for "
+       "a moving body)",
+       "motion: fixed does not rotate; allowed: angular_velocity_rad_s = [0, 0, 0] (use motion: free to spin the "
+       "body)"},
+      // A prescribed body moves at velocity_m_s throughout; its drive's work is counted for
+      // translation only (host_rigid_body.hpp kick), so it may not spin.
+      {BodyMotion::prescribed, {true, true, true}, "",
+       "motion: prescribed translates at velocity_m_s only; allowed: angular_velocity_rad_s = [0, 0, 0]"},
+  };
+  for (const MotionRule& rule : rules) {
+    if (b.motion != rule.motion || !c.ok(k("motion"))) continue;
+    bool dropped = false;
+    for (int axis = 0; axis < 3; ++axis) dropped = dropped || (!rule.velocity_kept[axis] && b.velocity_m_s[axis] != 0.0);
+    if (dropped && c.ok(k("velocity_m_s"))) c.fail(k("velocity_m_s"), rule.velocity_message);
+    const auto& w = b.angular_velocity_rad_s;
+    if ((w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0) && c.ok(k("angular_velocity_rad_s")))
+      c.fail(k("angular_velocity_rad_s"), rule.spin_message);
   }
-  // A fixed body does not move (rigid_body.hpp kick() and drift() leave it): a velocity would be
-  // dropped without a word.
-  if (b.motion == BodyMotion::fixed && c.ok(k("motion"))) {
-    if (c.ok(k("velocity_m_s")) && (b.velocity_m_s[0] != 0.0 || b.velocity_m_s[1] != 0.0 || b.velocity_m_s[2] != 0.0))
-      c.fail(k("velocity_m_s"), "motion: fixed does not move; allowed: velocity_m_s = [0, 0, 0] (use motion: "
-                                "vertical, free or prescribed for a moving body)");
-    if (c.ok(k("angular_velocity_rad_s")) &&
-        (b.angular_velocity_rad_s[0] != 0.0 || b.angular_velocity_rad_s[1] != 0.0 ||
-         b.angular_velocity_rad_s[2] != 0.0))
-      c.fail(k("angular_velocity_rad_s"), "motion: fixed does not rotate; allowed: angular_velocity_rad_s = "
-                                          "[0, 0, 0] (use motion: free to spin the body)");
-  }
-  // A prescribed body moves at velocity_m_s throughout; its drive's work is counted for
-  // translation only (host_rigid_body.hpp kick), so it may not spin.
-  if (b.motion == BodyMotion::prescribed && c.ok(k("motion")) && c.ok(k("angular_velocity_rad_s")) &&
-      (b.angular_velocity_rad_s[0] != 0.0 || b.angular_velocity_rad_s[1] != 0.0 || b.angular_velocity_rad_s[2] != 0.0))
-    c.fail(k("angular_velocity_rad_s"), "motion: prescribed translates at velocity_m_s only; allowed: "
-                                        "angular_velocity_rad_s = [0, 0, 0]");
 }
 
 /// The particle count, in floating point, against kMaxParticleCount: a bed of 1e27 particles is

@@ -10,6 +10,12 @@ namespace sph::io {
 /// naming the path and the failed step (then the temporary is removed and `path` untouched).
 void write_text_file_atomically(const std::string& path, const std::string& text);
 
+/// The same for the file `name` in the open directory `dir_fd` (openat, renameat): it reaches
+/// that directory wherever it now is, never another one at its old path. `shown_path` names the
+/// file in messages. dir_fd = AT_FDCWD: `name` is a path, as for write_text_file_atomically.
+void write_text_file_atomically_at(int dir_fd, const std::string& name, const std::string& text,
+                                   const std::string& shown_path);
+
 /// Makes the complete file `tmp` durable and gives it the name `path` atomically: fsync `tmp`,
 /// rename it over `path`, fsync the directory. Throws std::runtime_error naming the path and the
 /// failed step (then `tmp` is removed and `path` is untouched).

@@ -110,8 +110,9 @@ class RunDirectory {
   ///    call it without care;
   ///  - after finish_success() it still marks the run failed (summary.json becomes
   ///    summary.json.incomplete): the caller's word that the run failed wins;
-  ///  - for a directory that is no longer ours (check_still_ours) it marks nothing under the
-  ///    path and throws DirectoryLost;
+  ///  - it marks the directory through its descriptor, never by path: a directory that was
+  ///    moved is marked where it now is, and one made at its old path is not touched (a removed
+  ///    one cannot be marked, and that is not reported as an error);
   ///  - it does every step it can, then throws std::runtime_error if any step failed.
   /// `stop_reason` is one word for scripts ("failed", "watchdog", ...; docs/OUTPUTS.md).
   void finish_failure(const std::string& reason, const std::string& stop_reason = "failed");
@@ -120,7 +121,7 @@ class RunDirectory {
   /// checkpoint): writes `INTERRUPTED` (reason, stop reason "interrupted", time), removes
   /// `RUNNING`; the result files keep their names. Only from running (std::logic_error
   /// otherwise); std::runtime_error if the marker cannot be written (the run then still looks
-  /// unfinished: RUNNING stays); DirectoryLost as finish_failure.
+  /// unfinished: RUNNING stays); DirectoryLost when the directory is no longer ours.
   void finish_interrupted(const std::string& reason);
 
   /// Frees the space reserve (see above); idempotent. The failure paths call it first.
@@ -140,6 +141,8 @@ class RunDirectory {
   void lock();
   void release_lock() noexcept;
   void write_running_marker() const;
+  void write_marker(const char* name, const std::string& text) const;
+  bool still_ours() const;
   void write_space_reserve() noexcept;
   void adopt(RunDirectory& other) noexcept;
   static void mark_failed_at_exit();
