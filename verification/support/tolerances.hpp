@@ -65,6 +65,18 @@ constexpr double kFiniteDifferenceGradient = 1e-6;
 /// ||V^T V - I||: Jacobi is backward stable, a few hundred ulps at most; the brief asks 1e-12.
 constexpr double kEigenResidual = 1e-12;
 
+/// The physics' tensor algebra and Jacobi eigen-decomposition against Eigen 3.4, an independent
+/// implementation (test_against_eigen.cpp). Products, contractions and the Jaumann term are a
+/// handful of roundings each: a few ulps of the operands' scale. Eigenvalues: both algorithms are
+/// backward stable (Jacobi a few ulps, Eigen's tridiagonal QL some tens), so they agree to
+/// c eps ||A|| with c ~ 100: 1e-12 relative leaves a margin of ~40. Eigenvectors move by
+/// eps ||A|| / gap (Davis-Kahan); on samples whose eigenvalues are 1e-3 ||A|| apart or more that
+/// is ~2e-13, and 1e-10 leaves the same margin.
+constexpr double kAgainstEigenAlgebra = kDoubleManyUlps;
+constexpr double kAgainstEigenValues = 1e-12;
+constexpr double kAgainstEigenVectors = 1e-10;
+constexpr double kAgainstEigenMinGap = 1e-3;
+
 /// Mixed stress control in the single-material-point driver: the unknown strain rates are
 /// iterated until |sigma_controlled - target| < kMaterialPointSolve * stress scale (the brief).
 constexpr double kMaterialPointSolve = 1e-9;
