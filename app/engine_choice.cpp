@@ -52,7 +52,31 @@ double budget(const EngineChoice& choice) { return choice.memory_bytes > 0 ? 0.9
 
 }  // namespace
 
+void fall_back_to_cpu_if_needed(const Scene& scene, const std::string& engine_option,
+                                const std::string& precision_option, EngineChoice& choice) {
+  if (!choice.use_gpu || engine_option != "auto") return;
+  const std::string unsupported = solver::gpu_unsupported(scene);
+  if (unsupported.empty()) return;
+  if (precision_option == "float32")
+    throw SceneError(scene.source_path, {{"numerics.neighbour_search",
+                                          "brute_force needs the CPU reference engine, which computes in float64 "
+                                          "only; allowed with --precision float32: cell_list (or leave out "
+                                          "--precision)"}});
+  choice.use_gpu = false;
+  choice.note = "auto: the scene needs the CPU reference engine (" + unsupported.substr(0, unsupported.find(';')) +
+                ")";
+  choice.memory_bytes = available_memory_bytes();
+}
+
 void check_engine_memory(const Scene& scene, const EngineChoice& choice) {
+  if (choice.use_gpu) {
+    const std::string unsupported = solver::gpu_unsupported(scene);
+    if (!unsupported.empty()) {
+      const std::size_t colon = unsupported.find(": ");
+      throw SceneError(scene.source_path.empty() ? "<built-in>" : scene.source_path,
+                       {{unsupported.substr(0, colon), unsupported.substr(colon + 2)}});
+    }
+  }
   check_memory(scene, bytes_per_particle(scene, choice), budget(choice), choice.engine_name());
 }
 

@@ -27,9 +27,16 @@ struct EngineChoice {
 int choose_engine(const std::string& program, const std::string& engine, const std::string& precision,
                   EngineChoice& out);
 
-/// check_memory for the chosen engine: its bytes per particle (the CPU engine's depend on the
-/// scene's h/dp) against 90 % of its free memory. Throws SceneError naming
-/// numerics.particle_spacing_m.
+/// --engine auto chose the GPU for a scene that asks for what only the CPU engine has
+/// (solver::gpu_unsupported): the CPU engine then, and the note says why; with --precision
+/// float32, which the CPU engine does not have, a SceneError says so. Other choices stay.
+void fall_back_to_cpu_if_needed(const Scene& scene, const std::string& engine_option,
+                                const std::string& precision_option, EngineChoice& choice);
+
+/// Whether the scene fits the chosen engine: what the GPU engine cannot run
+/// (solver::gpu_unsupported), and check_memory with the engine's bytes per particle (the CPU
+/// engine's depend on the scene's h/dp) against 90 % of its free memory. Throws SceneError
+/// naming the key.
 void check_engine_memory(const Scene& scene, const EngineChoice& choice);
 
 /// What the run will need: "needs about X GiB (B bytes a particle) of the Y GiB free".

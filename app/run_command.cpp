@@ -99,6 +99,7 @@ int command_run(const RunArguments& a) {
     } else {
       scene = load_scene(a.scene_path);
     }
+    fall_back_to_cpu_if_needed(scene, a.engine, a.precision, choice);
     check_engine_memory(scene, choice);
   } catch (const SceneError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -26,6 +26,7 @@ int command_validate(const std::string& path, const std::string& engine, const s
                   path.c_str(), scene.name.c_str(), c.total(), c.soil, c.wall, c.body);
       return 0;
     }
+    fall_back_to_cpu_if_needed(scene, engine, precision, choice);
     check_engine_memory(scene, choice);
     const ParticleCounts c = count_particles(scene);
     std::printf("%s: valid scene '%s': %zu particles (%zu soil, %zu wall, %zu body); on engine '%s' (%s) it %s\n",

@@ -69,6 +69,9 @@ struct Arguments {
 /// in the engine. Throws SceneError over budget.
 void check_host_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi, bool gpu,
                        sph::solver::GpuPrecision precision) {
+  if (gpu)
+    if (const std::string unsupported = sph::solver::gpu_unsupported(scene); !unsupported.empty())
+      throw std::runtime_error(scene.source_path + ": " + unsupported);
   // A GPU rank holds its slab on the device, and a host copy of it at each sort.
   const double engine_share =
       (gpu ? sph::solver::gpu_bytes_per_particle(precision)

@@ -51,6 +51,19 @@ with tempfile.TemporaryDirectory() as tmp:
             engine = json.load(f)["engine"]
         check(engine["name"] == "gpu" and engine["precision"] == "float32",
               f"--engine gpu: summary.json names the GPU engine in float32: {engine}")
+        # What the GPU engine cannot run is refused with --engine gpu and left to the CPU engine by
+        # --engine auto, never ignored (numerics.neighbour_search: brute_force).
+        brute = os.path.join(tmp, "brute.yaml")
+        with open(os.path.join(root, "data/scenes/tiny/footpad-impact.yaml")) as f:
+            text = f.read()
+        with open(brute, "w") as f:
+            f.write(text.replace("  particle_spacing_m: 0.008\n", "  particle_spacing_m: 0.008\n  neighbour_search: brute_force\n"))
+        r = run("validate", brute, "--engine", "gpu")
+        check(r.returncode == 2 and "numerics.neighbour_search: brute_force" in r.stderr,
+              "--engine gpu with a brute-force search: refused, naming the key: " + r.stderr[-300:])
+        r = run("validate", brute)
+        check(r.returncode == 0 and "on engine 'cpu-reference' (auto: the scene needs the CPU reference engine" in
+              r.stdout, "--engine auto with a brute-force search: the CPU engine, saying why: " + r.stdout[-300:])
 
 broken = os.path.join(root, "data/scenes/broken")
 for name in sorted(os.listdir(broken)):

@@ -337,3 +337,13 @@ TEST(GpuVsCpu, TheGpuWatchdogNamesTheParticle) {
 }
 
 }  // namespace
+
+// What the GPU engine cannot run is said, not ignored (issue 15, item 7): host code, no GPU needed.
+TEST(GpuEngineScope, TheBruteForceSearchIsRefusedNotIgnored) {
+  sph::Scene scene = comparison_scene();
+  EXPECT_EQ(sph::solver::gpu_unsupported(scene), "");
+  scene.numerics.neighbour_search = sph::NeighbourSearch::brute_force;
+  const std::string why = sph::solver::gpu_unsupported(scene);
+  EXPECT_EQ(why.rfind("numerics.neighbour_search: brute_force", 0), 0u) << why;
+  EXPECT_NE(why.find("allowed with the GPU engine: cell_list"), std::string::npos) << why;
+}

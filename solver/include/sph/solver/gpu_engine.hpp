@@ -70,6 +70,17 @@ class GpuEngine : public Engine {
   virtual void reset_phase_times() = 0;
 };
 
+/// What of `scene` the GPU engine cannot run, as a message naming the key and what is allowed;
+/// "" if it can run all of it. The GPU engine has one neighbour search, its cell sort:
+/// numerics.neighbour_search: brute_force is the CPU engine's oracle, which it used to ignore
+/// without a word.
+inline std::string gpu_unsupported(const Scene& scene) {
+  if (scene.numerics.neighbour_search == NeighbourSearch::brute_force)
+    return "numerics.neighbour_search: brute_force is the CPU reference engine's oracle search; the GPU engine has "
+           "only its cell list; allowed with the GPU engine: cell_list (or run the CPU engine, --engine cpu)";
+  return "";
+}
+
 /// True if this build has the CUDA engine.
 bool gpu_engine_built();
 /// True if a CUDA device can be used; otherwise `why` says what failed.
