@@ -33,6 +33,7 @@
 #include "sph/run/run_driver.hpp"
 #include "sph/run/watchdog.hpp"
 #include "sph/run/command_line.hpp"
+#include "sph/run/restart_checks.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/solver/gpu_engine.hpp"
 
@@ -242,20 +243,12 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   sph::io::Checkpoint checkpoint;
   std::string chosen;
   if (root) {
-    const std::vector<std::string> checkpoints = sph::io::list_checkpoints(dir);
-    for (auto it = checkpoints.rbegin(); it != checkpoints.rend() && chosen.empty(); ++it) {
-      try {
-        checkpoint = sph::io::read_checkpoint(*it);
-        chosen = *it;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "sph-mpi: warning: %s; trying an older checkpoint\n", e.what());
-      }
-    }
-    if (chosen.empty()) {
+    try {
+      checkpoint = sph::newest_readable_checkpoint("sph-mpi", dir);
+      chosen = checkpoint.path;
+    } catch (const std::exception& e) {
       status = kExitBadInput;
-      message = checkpoints.empty() ? "sph-mpi: cannot restart '" + dir + "': it has no checkpoint (the run was stopped "
-                                      "before its first one, at step 0); remove the directory and start the run again"
-                                    : "sph-mpi: cannot restart '" + dir + "': none of its checkpoints can be read";
+      message = e.what();
     }
   }
   if (agree(group, status, message) != 0) return kExitBadInput;
@@ -265,30 +258,11 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   try {
     if (!root) checkpoint = sph::io::read_checkpoint(chosen);
     scene = sph::load_scene(scene_file);
-    if (sph::resolved_scene_yaml(scene) != checkpoint.scene_yaml)
-      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': the scene '" + scene_file +
-                               "' is not the one checkpoint '" + chosen + "' was written with; a run continues only "
-                               "with its own scene");
-    const auto& ints = checkpoint.engine.data.integers;
-    if (ints.count("ranks") == 0)
-      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by one process (" +
-                               checkpoint.engine.engine + " engine); continue it with sph run --restart " + dir);
-    const std::string saved = checkpoint.engine.engine == "gpu" ? "gpu" : "cpu";
-    if (a.engine.empty()) a.engine = saved;
-    if (saved != a.engine)
-      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by the " +
-                               checkpoint.engine.engine + " engine; continue it with --engine " +
-                               (checkpoint.engine.engine == "gpu" ? "gpu" : "cpu"));
-    // A run continues in its checkpoint's precision (the real type is part of the engine state).
-    if (!a.precision.empty() && a.precision != checkpoint.engine.precision)
-      throw std::runtime_error(sph::restart_precision_refusal("sph-mpi", dir, a.precision, checkpoint.engine.engine,
-                                                              checkpoint.engine.precision));
-    a.precision = checkpoint.engine.precision;
-    if (ints.at("ranks") != mpi.size())
-      throw std::runtime_error("sph-mpi: cannot restart '" + dir + "': its checkpoint was written by " +
-                               std::to_string(ints.at("ranks")) + " MPI ranks, this is " + std::to_string(mpi.size()) +
-                               "; continue it with mpirun -np " + std::to_string(ints.at("ranks")) +
-                               " sph-mpi run --restart " + dir);
+    sph::check_restart_scene("sph-mpi", dir, scene_file, scene, checkpoint);
+    sph::check_restart_ranks("sph-mpi", dir, checkpoint, mpi.size());
+    const sph::RestartEngine engine = sph::restart_engine("sph-mpi", dir, checkpoint, a.engine, a.precision);
+    a.engine = engine.gpu ? "gpu" : "cpu";
+    a.precision = engine.precision;
     check_host_memory(scene, mpi, a.engine == "gpu", sph::solver::gpu_precision_from_option(a.precision));
   } catch (const std::exception& e) {
     status = kExitBadInput;
