@@ -10,6 +10,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SPH_ENABLE_CUDA "Build the CUDA engine when a CUDA compiler is found" ON)
+option(SPH_REQUIRE_CUDA "Fail the configure when no CUDA compiler is found (instead of building the stub)" OFF)
+option(SPH_PTXAS_VERBOSE "Print ptxas's register and spill counts of every kernel (diagnostics)" OFF)
+# The GPU architecture, named here only: Hopper (H100, H200), the machines the device tool lends.
+set(SPH_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures of the GPU engine (CMAKE_CUDA_ARCHITECTURES)")
 option(SPH_BUILD_TESTS "Build the tests" ON)
 option(SPH_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(SPH_BUILD_VALIDATION "Build the validation layer (theory models, run analysis)" ON)
@@ -49,12 +53,16 @@ if(SPH_ENABLE_CUDA)
   check_language(CUDA)
   if(CMAKE_CUDA_COMPILER)
     if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-      set(CMAKE_CUDA_ARCHITECTURES 90)
+      set(CMAKE_CUDA_ARCHITECTURES ${SPH_CUDA_ARCHITECTURES})
     endif()
     enable_language(CUDA)
     find_package(CUDAToolkit REQUIRED)
     set(SPH_CUDA_AVAILABLE ON)
   endif()
+endif()
+if(SPH_REQUIRE_CUDA AND NOT SPH_CUDA_AVAILABLE)
+  message(FATAL_ERROR "SPH_REQUIRE_CUDA=ON (the cuda presets) but no CUDA compiler was found: install the CUDA "
+                      "toolkit (nvcc at /usr/local/cuda/bin) or use the cpu preset")
 endif()
 
 # Git commit, recorded in every summary.json and benchmark result: regenerated at every build

@@ -5,7 +5,9 @@
 
 # sph_gpu_configure BUILD_DIR COMMIT LOG
 sph_gpu_configure() {
-  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_ARCHITECTURES=90 \
+  # The architecture is CMakeLists.txt's SPH_CUDA_ARCHITECTURES; the options are the
+  # diagnostics preset's (CMakePresets.json), with the build folder and the commit of this copy.
+  cmake -S . -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSPH_REQUIRE_CUDA=ON -DSPH_PTXAS_VERBOSE=ON \
     -DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc -DSPH_GIT_COMMIT_OVERRIDE="$2" \
     -DSPH_BUILD_VALIDATION=OFF > "$3" 2>&1
 }

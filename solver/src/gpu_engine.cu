@@ -589,13 +589,6 @@ double gpu_free_memory_bytes(int device) {
   return static_cast<double>(free_b);
 }
 
-double gpu_bytes_per_particle(GpuPrecision precision) {
-  // Seven packed 4-vectors (28 reals) + a 4-vector sort scratch (4 reals) + tag + id + 4 sort
-  // words (keys and values, double-buffered) + a 32-bit scratch, plus the cell table and CUB
-  // temporary storage (about 1 word).
-  const double real = precision == GpuPrecision::float32 ? 4.0 : 8.0;
-  return 32.0 * real + 2 * 4.0 + 4 * 4.0 + 4.0 + 4.0;
-}
 
 std::unique_ptr<GpuEngine> make_gpu_engine(const Scene& scene, const ParticleSet& particles,
                                            const GpuEngineOptions& options) {

@@ -13,7 +13,6 @@ bool gpu_usable(std::string* why, int) {
 }
 std::string gpu_description(int) { return "none"; }
 double gpu_free_memory_bytes(int) { return 0; }
-double gpu_bytes_per_particle(GpuPrecision precision) { return precision == GpuPrecision::float32 ? 148.0 : 264.0; }
 std::unique_ptr<GpuEngine> make_gpu_engine(const Scene&, const ParticleSet&, const GpuEngineOptions&) {
   throw std::runtime_error("this build has no GPU engine: reconfigure on a machine with the CUDA toolkit");
 }

@@ -89,8 +89,16 @@ bool gpu_usable(std::string* why = nullptr, int device = 0);
 std::string gpu_description(int device = 0);
 /// Free device memory in bytes (0 if unusable).
 double gpu_free_memory_bytes(int device = 0);
-/// Device bytes per particle of the engine at this precision (state, sort buffers, cells).
-double gpu_bytes_per_particle(GpuPrecision precision);
+/// Device bytes per particle of the engine at this precision (state, sort buffers, cells): one
+/// definition for the engine and the stub of a build without CUDA, so that a memory check reads
+/// the same everywhere.
+inline double gpu_bytes_per_particle(GpuPrecision precision) {
+  // Seven packed 4-vectors (28 reals) + a 4-vector sort scratch (4 reals) + tag + id + 4 sort
+  // words (keys and values, double-buffered) + a 32-bit scratch, plus the cell table and CUB
+  // temporary storage (about 1 word).
+  const double real = precision == GpuPrecision::float32 ? 4.0 : 8.0;
+  return 32.0 * real + 2 * 4.0 + 4 * 4.0 + 4.0 + 4.0;
+}
 
 /// Creates the engine; throws std::runtime_error naming what failed (out of memory: the
 /// particle count and bytes per particle).
