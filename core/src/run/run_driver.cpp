@@ -23,6 +23,7 @@
 #include "sph/run/run_group.hpp"
 #include "sph/run/watchdog.hpp"
 #include "sph/scene/scene_loader.hpp"
+#include "run_outputs.hpp"
 #include "run_records.hpp"
 
 namespace sph {
@@ -99,37 +100,49 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
   return run_simulation(scene, counts, engine, &directory, options);
 }
 
+namespace {
+
+/// The closing of an interrupted run: its message (with the checkpoint to continue from).
+std::string interrupted_message(const Engine& engine, double settle, const std::string& checkpoint,
+                                std::int64_t checkpoint_step, const std::string& note, const std::string& run_dir,
+                                const RunGroup* group) {
+  std::ostringstream m;
+  m << "interrupted by " << signal_name(g_stop_signal) << " after step " << engine.step_count() << " (impact time "
+    << engine.time() - settle << " s); last checkpoint: " << relative_to(checkpoint, run_dir) << " (step "
+    << checkpoint_step << ")" << note << "; continue with: "
+    << (group == nullptr ? "sph run --restart " : "mpirun -np " + std::to_string(group->size()) + " sph-mpi run --restart ")
+    << run_dir;
+  return m.str();
+}
+
+/// Why the run stops before its next step, if it does: its end time or run.max_steps.
+bool reached_an_end(const Scene& scene, const Engine& engine, double end_run_time, run_records::StopRecord& stop) {
+  const double settle = scene.initial_state.settling_duration_s;
+  // Every step ends exactly at the end of its phase when it would pass it (Engine::step), so
+  // the end time is reached, not passed.
+  if (engine.time() >= end_run_time) {
+    stop = {"end_time", "the run reached its end time, run.end_time_s = " + format_seconds(scene.run.end_time_s)};
+    return true;
+  }
+  if (scene.run.max_steps > 0 && engine.step_count() >= scene.run.max_steps) {
+    stop = {"max_steps", "run.max_steps = " + std::to_string(scene.run.max_steps) +
+                             " steps were taken, at impact time " + format_seconds(engine.time() - settle) +
+                             ", before run.end_time_s = " + format_seconds(scene.run.end_time_s)};
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engine& engine, io::RunDirectory* dir,
                          const RunOptions& options) {
   using namespace run_records;
   RunGroup* const group = options.group;
-  const bool root = group == nullptr || group->rank() == 0;  // writes the directory's files
+  run_outputs::Collective all(group);
+  const bool root = all.root();
   if (root && dir == nullptr) throw std::invalid_argument("run_simulation: no run directory");
   const std::string run_dir = dir != nullptr ? dir->path() : options.output_directory;
-  // With a group, `f` runs on the ranks where `here` holds, then every rank learns the first
-  // error of any of them and throws it (GroupError), so that all take the same branch. Alone,
-  // f() runs as it is.
-  auto together = [&](bool here, auto&& f) {
-    if (group == nullptr) {
-      f();
-      return;
-    }
-    std::string error;
-    if (here) {
-      try {
-        f();
-      } catch (const std::exception& e) {
-        error = e.what();
-        if (error.empty()) error = "an error without a message";
-      }
-    }
-    error = group->first_error(error);
-    if (!error.empty()) throw GroupError(error);
-  };
-  // Before each output written by path: the directory is still the run's (run_directory.hpp).
-  auto still_ours = [&] {
-    if (dir != nullptr) dir->check_still_ours();
-  };
   RunResult result;
   const auto session_start = std::chrono::steady_clock::now();
   auto session_seconds = [&] {
@@ -146,9 +159,8 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
   std::int64_t last_checkpoint_step = -1;
   double last_checkpoint_wall = 0;
   bool continuing = false;  // resumed and set up: from here a failure is the run's
-  // The writers live outside the try block: a failure marks the directory, then closes them.
-  std::unique_ptr<io::TimeSeriesWriter> series;
-  std::unique_ptr<io::SnapshotWriter> snapshots;
+  // Outside the try block: a failure marks the directory, then closes the writers.
+  run_outputs::RunOutputs outputs(scene, dir, run_dir, all);
   // FAILED first (in the room the space reserve frees on a full disk), then the writers' last
   // data into the files it has renamed *.incomplete.
   auto mark_failed = [&](const std::string& why, const char* stop_reason) {
@@ -160,148 +172,57 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
         result.message += std::string("; marking the run failed: ") + e.what();
       }
     }
-    try {
-      if (series) series->close();
-    } catch (const std::exception&) {
-      // the time series is marked incomplete; its CSV holds every row flushed so far
-    }
-    series.reset();
-    snapshots.reset();
+    outputs.abandon();
   };
   try {
-    ParticleSet host;
-    auto write_snapshot = [&] {
-      engine.copy_particles(host);
-      const SnapshotView view = host.view(engine.time() - settle, engine.step_count());
-      if (group == nullptr) {
-        still_ours();
-        snapshots->write(view);
-        return;
-      }
-      // A piece per rank, then rank 0 indexes the snapshot made of them.
-      together(root, still_ours);
-      together(true, [&] { snapshots->write_piece(view); });
-      const std::vector<std::int64_t> piece_counts = group->gather(static_cast<std::int64_t>(view.count));
-      together(root, [&] { snapshots->index_pieces(view, piece_counts); });
-    };
     auto write_checkpoint = [&] {
-      // The rows up to this step are durable before the checkpoint that counts them.
-      together(root, [&] {
-        still_ours();
-        series->sync();
-      });
       io::Checkpoint c;
       c.scene_yaml = scene_text;
       engine.save_state(c.engine);  // decomposed: collective, the whole state on rank 0
       Trackers saved = tr;
-      saved.snapshot_count = static_cast<std::int64_t>(snapshots->snapshot_count());
-      saved.timeseries_rows = series ? static_cast<std::int64_t>(series->rows()) : 0;
+      saved.snapshot_count = static_cast<std::int64_t>(outputs.snapshot_count());
+      saved.timeseries_rows = static_cast<std::int64_t>(outputs.rows());
       saved.wall_seconds = tr.wall_seconds + session_seconds();
       c.driver = to_record(saved);
-      std::string written;
-      together(root, [&] { written = io::write_checkpoint(dir->path(), c, scene.run.checkpoints_kept); });
-      last_checkpoint = root ? written : (std::filesystem::path(run_dir) / io::checkpoint_name(c.engine.step)).string();
+      last_checkpoint = outputs.write_checkpoint(c, scene.run.checkpoints_kept);
       last_checkpoint_step = engine.step_count();
       last_checkpoint_wall = session_seconds();
     };
-    auto energy_reference = [&](const StepDiagnostics& d) {
-      tr.drive_at_release = d.energy.drive_work;
-      // Scale of the balance error: the bodies' kinetic energy at release, or the initial
-      // elastic energy when there are no moving bodies.
-      tr.e_release = d.energy.total();
-      tr.e_ref = d.energy.kinetic_bodies > 0 ? d.energy.kinetic_bodies : std::fabs(d.energy.elastic);
-      if (tr.e_ref <= 0) tr.e_ref = 1.0;
-    };
     auto record = [&](const StepDiagnostics& d) {
-      std::vector<double> row = {d.time_s - settle, d.time_s, static_cast<double>(d.step), d.dt_s};
-      for (std::size_t b = 0; b < d.bodies.size(); ++b) {
-        const BodyDiagnostics& bd = d.bodies[b];
-        row.insert(row.end(), {bd.position.x, bd.position.y, bd.position.z, bd.lowest_point_z, bd.velocity.x,
-                               bd.velocity.y, bd.velocity.z, bd.acceleration.z, bd.force.z, bd.force.x, bd.force.y,
-                               z_surface - bd.lowest_point_z, tr.extremes[b].initial_lowest_z - bd.lowest_point_z,
-                               bd.angular_velocity.x, bd.angular_velocity.y, bd.angular_velocity.z});
-      }
-      const EnergyBudget& e = d.energy;
-      row.insert(row.end(), {e.kinetic_soil, e.kinetic_bodies, e.gravitational - tr.gravitational0,
-                             e.elastic - tr.elastic0, e.plastic_dissipated, e.viscous_dissipated,
-                             e.artificial_stress_work, e.damping_removed, e.drive_work, e.total() - tr.e0, d.momentum.z,
-                             d.max_speed});
-      together(root, [&] {
-        still_ours();
-        series->append(row);
-      });
-      // A driven body's work, when larger, is the scale (plate sinkage: the drive puts in far
-      // more than the plate's kinetic energy).
-      if (tr.released && d.time_s >= settle)
-        tr.max_energy_error =
-            std::max(tr.max_energy_error, std::fabs(e.total() - tr.e_release) /
-                                              std::max(tr.e_ref, std::fabs(e.drive_work - tr.drive_at_release)));
+      outputs.append_row(timeseries_row(d, tr, settle, z_surface));
+      track_energy(tr, d, settle);
     };
 
     if (options.resume_from != nullptr) {
       // Continue: the engine, the trackers, the outputs as they were at the checkpoint. First
       // everything that can refuse, reading only: a refused restart leaves every file as it was.
       const io::Checkpoint& c = *options.resume_from;
-      together(true, [&] { engine.restore_state(c.engine); });
+      all.run(true, [&] { engine.restore_state(c.engine); });
       tr = trackers_from(c.driver, scene.bodies.size());
       tr.restarts.push_back(c.engine.step);
-      io::TimeSeriesWriter::ResumePlan series_plan;
-      together(root, [&] {
-        series_plan = io::TimeSeriesWriter::plan_resume(dir->path(), timeseries_columns(scene), "step",
-                                                        static_cast<double>(c.engine.step),
-                                                        static_cast<std::size_t>(tr.timeseries_rows));
-      });
-      together(true, [&] {
-        const auto kept = static_cast<std::size_t>(tr.snapshot_count);
-        snapshots = std::make_unique<io::SnapshotWriter>(
-            group == nullptr ? io::SnapshotWriter::plan_resume(run_dir, kept)
-                             : io::SnapshotWriter::plan_resume_pieces(run_dir, kept, group->rank(), group->size()));
-      });
+      outputs.plan_resume(c.engine.step, static_cast<std::size_t>(tr.timeseries_rows),
+                          static_cast<std::size_t>(tr.snapshot_count));
       // Then the directory is the run's again, and its files are brought back to the checkpoint.
-      together(root, [&] {
+      all.run(root, [&] {
         if (dir->untouched()) dir->resume();
       });
       continuing = true;
-      together(root, [&] {
-        // Temporary files of writes that a kill cut short (checkpoints, markers, the XDMF index).
-        for (const std::string sub : {"", "checkpoints"}) {
-          std::error_code ec;
-          for (const auto& entry : std::filesystem::directory_iterator(dir->path_of(sub), ec)) {
-            const std::string name = entry.path().filename().string();
-            if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0)
-              std::filesystem::remove(entry.path(), ec);
-          }
-        }
-        series = std::make_unique<io::TimeSeriesWriter>(
-            io::TimeSeriesWriter::resume(dir->path(), timeseries_columns(scene), series_plan));
-      });
-      together(true, [&] { snapshots->commit_resume(); });
+      outputs.commit_resume();
       last_checkpoint = c.path;
       last_checkpoint_step = c.engine.step;
     } else {
-      together(root, [&] {
-        io::write_text_file_atomically(dir->path_of("scene.resolved.yaml"), scene_text);
-        series = std::make_unique<io::TimeSeriesWriter>(dir->path(), timeseries_columns(scene));
-      });
-      together(true, [&] {
-        snapshots = group == nullptr ? std::make_unique<io::SnapshotWriter>(run_dir)
-                                     : std::make_unique<io::SnapshotWriter>(run_dir, group->rank(), group->size());
-      });
-      tr.released = settle <= 0.0;
-      engine.set_settling(!tr.released);
-      if (tr.released)
+      outputs.start(scene_text);
+      const bool released = settle <= 0.0;
+      engine.set_settling(!released);
+      if (released)
         engine.release_bodies();
       else
         engine.hold_bodies();
       const StepDiagnostics initial = engine.diagnostics();
-      for (std::size_t b = 0; b < tr.extremes.size(); ++b) tr.extremes[b].initial_lowest_z = initial.bodies[b].lowest_point_z;
-      tr.e0 = initial.energy.total();
-      tr.gravitational0 = initial.energy.gravitational;
-      tr.elastic0 = initial.energy.elastic;
-      tr.e_release = tr.e0;
-      if (tr.released) energy_reference(initial);
+      start_tracking(tr, initial);
+      if (released) track_release(tr, initial);
       record(initial);
-      write_snapshot();
+      outputs.write_snapshot(engine, settle);
       write_checkpoint();  // from the start there is a last good state to name and to continue from
     }
 
@@ -313,19 +234,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     const double checkpoint_wall = scene.run.checkpoint_every_wall_seconds;
     const std::int64_t session_first_step = engine.step_count();
     StopRecord stop;
-    for (;;) {
-      // Every step ends exactly at the end of its phase when it would pass it (Engine::step),
-      // so the end time is reached, not passed.
-      if (engine.time() >= end_run_time) {
-        stop = {"end_time", "the run reached its end time, run.end_time_s = " + format_seconds(scene.run.end_time_s)};
-        break;
-      }
-      if (scene.run.max_steps > 0 && engine.step_count() >= scene.run.max_steps) {
-        stop = {"max_steps", "run.max_steps = " + std::to_string(scene.run.max_steps) + " steps were taken, at impact "
-                             "time " + format_seconds(engine.time() - settle) + ", before run.end_time_s = " +
-                             format_seconds(scene.run.end_time_s)};
-        break;
-      }
+    while (!reached_an_end(scene, engine, end_run_time, stop)) {
       // Decomposed: a request on any rank stops every rank after the same step.
       const bool stop_now = group == nullptr ? g_stop_requested.load() : group->any(g_stop_requested);
       if (stop_now) {
@@ -341,40 +250,26 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
                    "; the run continues from the earlier one)";
           }
         }
-        together(root, [&] { series->close(); });
+        outputs.close();
         progress.finish();
-        std::ostringstream m;
-        m << "interrupted by " << signal_name(g_stop_signal) << " after step " << engine.step_count()
-          << " (impact time " << engine.time() - settle << " s); last checkpoint: "
-          << relative_to(last_checkpoint, run_dir) << " (step " << last_checkpoint_step << ")" << note
-          << "; continue with: " << (group == nullptr ? "sph run --restart " : "mpirun -np " + std::to_string(group->size()) + " sph-mpi run --restart ")
-          << run_dir;
         result.status = RunStatus::interrupted;
         result.stop_reason = "interrupted";
-        result.message = m.str();
+        result.message =
+            interrupted_message(engine, settle, last_checkpoint, last_checkpoint_step, note, run_dir, group);
         result.checkpoint = last_checkpoint;
-        together(root, [&] { dir->finish_interrupted(result.message); });
+        all.run(root, [&] { dir->finish_interrupted(result.message); });
         return result;
       }
       if (!tr.released && engine.time() >= settle) {
         engine.set_settling(false);
         engine.release_bodies();
-        tr.released = true;
-        const StepDiagnostics d = engine.diagnostics();
-        for (std::size_t b = 0; b < tr.extremes.size(); ++b) tr.extremes[b].initial_lowest_z = d.bodies[b].lowest_point_z;
-        energy_reference(d);
+        track_release(tr, engine.diagnostics());
       }
       engine.step(tr.released ? end_run_time : settle);  // throws SimulationUnstable at a bad step, before any output
-      if (tr.released) ++tr.impact_steps;
-      const std::vector<BodyDiagnostics> bodies = engine.body_diagnostics();
-      const double t_impact = engine.time() - settle;
-      if (tr.released)
-        for (std::size_t b = 0; b < bodies.size(); ++b) {
-          BodyExtremes& x = tr.extremes[b];
-          if (bodies[b].force.z > x.peak_axial_force) { x.peak_axial_force = bodies[b].force.z; x.peak_axial_force_time = t_impact; }
-          const double depth = z_surface - bodies[b].lowest_point_z;
-          if (depth > x.max_depth) { x.max_depth = depth; x.max_depth_time = t_impact; }
-        }
+      if (tr.released) {
+        ++tr.impact_steps;
+        track_extremes(tr, engine.body_diagnostics(), engine.time() - settle, z_surface);
+      }
       const std::int64_t s = engine.step_count();
       if (s % ts_every == 0) {
         const StepDiagnostics d = engine.diagnostics();
@@ -382,22 +277,22 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
         tr.max_dt = std::max(tr.max_dt, d.dt_s);
         record(d);
       }
-      if (snap_every > 0 && s % snap_every == 0) write_snapshot();
+      if (snap_every > 0 && s % snap_every == 0) outputs.write_snapshot(engine, settle);
       // Decomposed: rank 0's clock decides for all (the wall-time rule must hold on every rank).
       bool due = (checkpoint_every > 0 && s % checkpoint_every == 0) ||
                  (checkpoint_wall > 0 && session_seconds() - last_checkpoint_wall >= checkpoint_wall);
       if (group != nullptr) due = group->gather(due ? 1 : 0)[0] != 0;
       if (due) write_checkpoint();
       const double elapsed = session_seconds();
-      progress.update(t_impact, scene.run.end_time_s, s,
+      progress.update(engine.time() - settle, scene.run.end_time_s, s,
                       static_cast<double>(particles) * static_cast<double>(s - session_first_step) / elapsed, elapsed,
                       engine.time() / end_run_time);
-      if (s % 64 == 0) together(root, [&] { series->flush(); });
+      if (s % 64 == 0) outputs.flush();
     }
     const StepDiagnostics final_state = engine.diagnostics();
     if (final_state.step % ts_every != 0) record(final_state);
-    write_snapshot();
-    together(root, [&] { series->close(); });
+    outputs.write_snapshot(engine, settle);
+    outputs.close();
     progress.finish();
     const double elapsed = tr.wall_seconds + session_seconds();
     nlohmann::json summary = run_summary(scene, counts, engine, final_state, tr, elapsed, options.engine_choice_note,
@@ -406,8 +301,8 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       nlohmann::json extras = options.summary_extras();
       if (!extras.is_null()) summary["distributed"] = std::move(extras);
     }
-    together(root, [&] {
-      still_ours();
+    all.run(root, [&] {
+      dir->check_still_ours();
       io::write_summary_json(dir->path_of("summary.json"), summary);
       dir->finish_success();
       // A completed run is not continued: its checkpoints go (summary.json and the last snapshot
@@ -427,8 +322,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     if (last_checkpoint.empty())
       msg << "none was saved";
     else
-      msg << "the checkpoint " << relative_to(last_checkpoint, run_dir) << " (step " << last_checkpoint_step
-          << ")";
+      msg << "the checkpoint " << relative_to(last_checkpoint, run_dir) << " (step " << last_checkpoint_step << ")";
     result.checkpoint = last_checkpoint;
     mark_failed(msg.str(), "watchdog");
   } catch (const std::exception& e) {
@@ -452,8 +346,7 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       result.stop_reason = "";
       result.message = std::string("cannot continue from ") + relative_to(options.resume_from->path, run_dir) + ": " +
                        e.what();
-      series.reset();
-      snapshots.reset();
+      outputs.abandon();
       if (dir != nullptr && !dir->untouched()) {
         // The caller had marked it running already: it goes back to INTERRUPTED.
         try {

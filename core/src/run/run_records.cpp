@@ -1,6 +1,9 @@
 // The run driver's trackers and time-series columns (run_records.hpp).
 #include "run_records.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "sph/bodies/host_rigid_body.hpp"
 #include "sph/io/summary_writer.hpp"
 #include "sph/physics/material.hpp"
@@ -37,6 +40,65 @@ StateRecord to_record(const Trackers& t) {
   r.set_text("body_extremes_columns",
              "peak_axial_force_n, peak_axial_force_time_s, max_depth_m, max_depth_time_s, initial_lowest_z_m");
   return r;
+}
+
+void start_tracking(Trackers& t, const StepDiagnostics& initial) {
+  for (std::size_t b = 0; b < t.extremes.size(); ++b) t.extremes[b].initial_lowest_z = initial.bodies[b].lowest_point_z;
+  t.e0 = initial.energy.total();
+  t.gravitational0 = initial.energy.gravitational;
+  t.elastic0 = initial.energy.elastic;
+  t.e_release = t.e0;
+}
+
+void track_release(Trackers& t, const StepDiagnostics& d) {
+  t.released = true;
+  for (std::size_t b = 0; b < t.extremes.size(); ++b) t.extremes[b].initial_lowest_z = d.bodies[b].lowest_point_z;
+  t.drive_at_release = d.energy.drive_work;
+  // Scale of the balance error: the bodies' kinetic energy at release, or the initial elastic
+  // energy when there are no moving bodies.
+  t.e_release = d.energy.total();
+  t.e_ref = d.energy.kinetic_bodies > 0 ? d.energy.kinetic_bodies : std::fabs(d.energy.elastic);
+  if (t.e_ref <= 0) t.e_ref = 1.0;
+}
+
+void track_extremes(Trackers& t, const std::vector<BodyDiagnostics>& bodies, double impact_time, double z_surface) {
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    BodyExtremes& x = t.extremes[b];
+    if (bodies[b].force.z > x.peak_axial_force) {
+      x.peak_axial_force = bodies[b].force.z;
+      x.peak_axial_force_time = impact_time;
+    }
+    const double depth = z_surface - bodies[b].lowest_point_z;
+    if (depth > x.max_depth) {
+      x.max_depth = depth;
+      x.max_depth_time = impact_time;
+    }
+  }
+}
+
+void track_energy(Trackers& t, const StepDiagnostics& d, double settle) {
+  if (!t.released || d.time_s < settle) return;
+  // A driven body's work, when larger, is the scale (plate sinkage: the drive puts in far more
+  // than the plate's kinetic energy).
+  const EnergyBudget& e = d.energy;
+  t.max_energy_error = std::max(t.max_energy_error, std::fabs(e.total() - t.e_release) /
+                                                        std::max(t.e_ref, std::fabs(e.drive_work - t.drive_at_release)));
+}
+
+std::vector<double> timeseries_row(const StepDiagnostics& d, const Trackers& t, double settle, double z_surface) {
+  std::vector<double> row = {d.time_s - settle, d.time_s, static_cast<double>(d.step), d.dt_s};
+  for (std::size_t b = 0; b < d.bodies.size(); ++b) {
+    const BodyDiagnostics& bd = d.bodies[b];
+    row.insert(row.end(), {bd.position.x, bd.position.y, bd.position.z, bd.lowest_point_z, bd.velocity.x,
+                           bd.velocity.y, bd.velocity.z, bd.acceleration.z, bd.force.z, bd.force.x, bd.force.y,
+                           z_surface - bd.lowest_point_z, t.extremes[b].initial_lowest_z - bd.lowest_point_z,
+                           bd.angular_velocity.x, bd.angular_velocity.y, bd.angular_velocity.z});
+  }
+  const EnergyBudget& e = d.energy;
+  row.insert(row.end(), {e.kinetic_soil, e.kinetic_bodies, e.gravitational - t.gravitational0, e.elastic - t.elastic0,
+                         e.plastic_dissipated, e.viscous_dissipated, e.artificial_stress_work, e.damping_removed,
+                         e.drive_work, e.total() - t.e0, d.momentum.z, d.max_speed});
+  return row;
 }
 
 Trackers trackers_from(const StateRecord& r, std::size_t bodies) {

@@ -40,6 +40,20 @@ struct Trackers {
 
 StateRecord to_record(const Trackers& t);
 
+/// At the start of a run (`initial`: the engine's first diagnostics): the initial energies and
+/// each body's lowest point.
+void start_tracking(Trackers& t, const StepDiagnostics& initial);
+/// At the release of the bodies: their lowest points again, and the energy balance's reference
+/// (the bodies' kinetic energy, or the initial elastic energy when none moves; the drives' work
+/// so far).
+void track_release(Trackers& t, const StepDiagnostics& at_release);
+/// After each impact step: the peak axial force and the maximum depth of each body (SPEC 3).
+void track_extremes(Trackers& t, const std::vector<BodyDiagnostics>& bodies, double impact_time, double z_surface);
+/// After each recorded row: the largest energy-balance error of the impact phase.
+void track_energy(Trackers& t, const StepDiagnostics& d, double settle);
+/// The time-series row of `d` (the columns of timeseries_columns()).
+std::vector<double> timeseries_row(const StepDiagnostics& d, const Trackers& t, double settle, double z_surface);
+
 Trackers trackers_from(const StateRecord& r, std::size_t bodies);
 
 /// The time series columns of a scene: time, then per body, then the energy terms.
