@@ -3,15 +3,18 @@
 
 Usage:
   make_report.py STUDY.yaml [--out DIR] [--output-root DIR] [--build-dir DIR]
-                 [--sph-theory PATH] [--no-analyze]
-  make_report.py OUTPUT_ROOT [--out DIR]      (a study output root with study/results.json)
+                 [--sph-theory PATH] [--no-analyze] [--no-paraview]
+  make_report.py OUTPUT_ROOT [--out DIR] [--no-paraview]   (an output root with study/results.json)
 
 With a study file: analyze_run.py on complete runs that have no crater.json yet (unless
 --no-analyze), the study's post-processing (case table, stages, plate-sinkage fit, theory with
 sph-theory; validation/study), then the figures (matplotlib, Agg) and DIR/report.html (default
 OUTPUT_ROOT/report/) with the figures as PNG files beside it. Nothing is re-run: missing,
 failed or unfinished runs appear as marked gaps. Without sph-theory the theory results of a
-previous results.json are used (or are gaps).
+previous results.json are used (or are gaps). Where pvpython is installed (Debian: paraview,
+python3-paraview, xvfb), ParaView renders the final snapshot of every complete run as mid-plane
+sections (validation/paraview); elsewhere, or with --no-paraview, the page says they are not
+drawn.
 
 With an output root: the figures and report from its study/results.json alone.
 
@@ -50,6 +53,8 @@ def main(argv=None):
     ap.add_argument("--sph-theory", help="the sph-theory executable")
     ap.add_argument("--no-analyze", action="store_true",
                     help="do not run analyze_run.py on runs without crater.json")
+    ap.add_argument("--no-paraview", action="store_true",
+                    help="do not render the ParaView mid-plane sections (pvpython)")
     args = ap.parse_args(argv)
 
     if os.path.isdir(args.study):
@@ -66,7 +71,8 @@ def main(argv=None):
                   "objects)", file=sys.stderr)
             return 2
         out = args.out or os.path.join(args.study, "report")
-        report, figs, warnings = build.write_report(res, out, args.study)
+        report, figs, warnings = build.write_report(res, out, args.study,
+                                                    paraview=not args.no_paraview)
     else:
         try:
             study = studyfile.load_study(args.study, os.path.abspath(args.output_root)
@@ -79,7 +85,8 @@ def main(argv=None):
         except FileNotFoundError as err:
             print(f"make_report.py: {err}", file=sys.stderr)
             return 2
-        report, figs, warnings = build.build(study, tools, args.out, analyze=not args.no_analyze)
+        report, figs, warnings = build.build(study, tools, args.out, analyze=not args.no_analyze,
+                                             paraview=not args.no_paraview)
     for w in warnings:
         print(f"make_report.py: warning: {w}", file=sys.stderr)
     gaps = [k for k, v in figs.items() if v.gap]

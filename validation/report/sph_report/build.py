@@ -8,6 +8,7 @@ import os
 import shutil
 
 import result_paths
+from sph_paraview import renders as paraview_renders
 from sph_study import pipeline
 
 from . import REPO_ROOT
@@ -422,6 +423,58 @@ def section_craters(files, figs, rdir, fig_dir, warnings):
     return parts
 
 
+PARAVIEW_FIELDS = (("sigma_zz", "vertical stress sigma_zz"),
+                   ("plastic_strain", "accumulated plastic strain"))
+
+
+def section_paraview(files, rdir, fig_dir, warnings, enabled=True):
+    """The final snapshot of every complete run rendered by ParaView (validation/paraview):
+    drawn where pvpython is installed, a note saying why not elsewhere (ParaView is optional:
+    no gap, no warning). A run whose render fails is a gap and a warning."""
+    parts = ['<h2 id="sec-paraview">ParaView mid-plane sections</h2>',
+             '<p class="note">The run\'s <code>snapshots.xdmf</code> opened by ParaView '
+             "(validation/paraview/render_sections.py under pvpython, headless): the particles "
+             "behind the vertical plane through the body axis, seen across it, the soil coloured "
+             "by the vertical stress sigma_zz (kPa, tension positive) and by the accumulated "
+             "plastic strain, walls light grey, the body grey and outlined; the final snapshot "
+             "of every complete run, one colour range per run and field.</p>"]
+    if not enabled:
+        parts.append('<p class="note">Not drawn: make_report.py --no-paraview.</p>')
+        return parts
+    available, why = paraview_renders.paraview_status()
+    if not available:
+        parts.append(f'<p class="note" id="paraview-absent">Not drawn here: {H.esc(why)}.</p>')
+        return parts
+    without = []
+    for n, c in _cases(files.res):
+        if not _complete(c):
+            continue
+        run_dir = files.run_dir(n)
+        if not os.path.isfile(os.path.join(run_dir, "snapshots.xdmf")):
+            without.append(n)
+            continue
+        out = os.path.join(fig_dir, "cases", n, "paraview")
+        r = paraview_renders.render(run_dir, out, snapshots=(-1,),
+                                    fields=[f for f, _ in PARAVIEW_FIELDS])
+        if not r.ok:
+            parts.append(H.figure(F.Figure(f"{n}-paraview", None,
+                                           f"{n}: ParaView mid-plane sections", r.reason), rdir))
+            warnings.append(f"gap: {n}-paraview: {r.reason}")
+            continue
+        parts.append(f"<h3>{H.esc(n)}</h3>")
+        titles = dict(PARAVIEW_FIELDS)
+        for item, path in zip(r.index["renders"], r.files):
+            parts.append(H.image(path, rdir, f"{n}: {titles.get(item['field'], item['field'])}"
+                                 f" in the mid-plane y = {r.index['plane_y_m'] * 1e3:.1f} mm, "
+                                 f"{item['snapshot']} (t = {item['time_s'] * 1e3:.3f} ms, step "
+                                 f"{item['step']})", f"{n}-paraview-{item['field']}"))
+    if without:
+        parts.append('<p class="note">No <code>snapshots.xdmf</code> beside results.json for '
+                     + ", ".join(H.esc(n) for n in without) + " (the run directories are not "
+                     "in this folder): not drawn.</p>")
+    return parts
+
+
 def section_health(res, figs, rdir):
     heads = ["case", "status", "energy-balance error (relative)", "definition"]
     rows, cls = [], {}
@@ -501,9 +554,10 @@ def figure_warnings(figs):
     return out
 
 
-def write_report(res, out_dir, output_root):
+def write_report(res, out_dir, output_root, paraview=True):
     """Figures and report.html from a results dict (as results.json holds it) whose output
-    root is now at output_root; returns (path, figures, warnings)."""
+    root is now at output_root; returns (path, figures, warnings). paraview: render the
+    ParaView sections where pvpython is installed."""
     os.makedirs(out_dir, exist_ok=True)
     fig_dir = os.path.join(out_dir, "figures")
     files = StudyFiles(res, output_root)
@@ -526,7 +580,7 @@ def write_report(res, out_dir, output_root):
                  '<a href="#sec-histories">histories</a> | <a href="#sec-theory">theory</a> | '
                  '<a href="#sec-fit">plate sinkage</a> | <a href="#sec-stages">stages</a> | '
                  '<a href="#sec-hemisphere">hemisphere</a> | <a href="#sec-craters">craters</a> | '
-                 '<a href="#sec-health">health</a> | <a href="#sec-provenance">provenance</a></p>')
+                 '<a href="#sec-paraview">ParaView sections</a> | <a href="#sec-health">health</a> | <a href="#sec-provenance">provenance</a></p>')
     parts += section("cases", section_cases, res)
     parts += section("case-table", section_case_table, res)
     parts += section("histories", section_histories, figs, out_dir)
@@ -535,6 +589,7 @@ def write_report(res, out_dir, output_root):
     parts += section("stages", section_stages, res, figs, out_dir)
     parts += section("hemisphere", section_hemisphere, res, figs, out_dir)
     parts += section("craters", section_craters, files, figs, out_dir, fig_dir, warnings)
+    parts += section("paraview", section_paraview, files, out_dir, fig_dir, warnings, paraview)
     parts += section("health", section_health, res, figs, out_dir)
     parts += section("provenance", section_provenance, res)
     study = res.get("study") or {}
@@ -551,11 +606,11 @@ def write_report(res, out_dir, output_root):
     return path, figs, warnings
 
 
-def build(study, tools, out_dir=None, analyze=True, log=print):
+def build(study, tools, out_dir=None, analyze=True, log=print, paraview=True):
     """Analysis where missing (analyze_run.py on complete runs without crater.json), results,
     figures, HTML."""
     if analyze:
         pipeline.analyze_cases(study, log=log)
     res = pipeline.postprocess(study, tools, log=log)
     out_dir = out_dir or os.path.join(study.output_root, "report")
-    return write_report(res, out_dir, study.output_root)
+    return write_report(res, out_dir, study.output_root, paraview=paraview)

@@ -1,0 +1,181 @@
+#!/usr/bin/env pvpython
+"""Mid-plane sections of a run's snapshots, rendered by ParaView from its snapshots.xdmf.
+
+Usage (Debian's ParaView 5.11 renders only through an X server, hence xvfb-run):
+  xvfb-run -a pvpython validation/paraview/render_sections.py RUN_DIR [--out DIR]
+      [--snapshot N ...] [--field sigma_zz|plastic_strain ...] [--size W H]
+      [--plane-y Y] [--body NAME] [--reader Xdmf3ReaderS|Xdmf3ReaderT|XDMFReader]
+
+For every chosen snapshot (default all; N is an index in step order, -1 the last) and field
+(default both) one PNG, DIR/<snapshot>_<field>.png (default DIR: RUN_DIR/paraview): the
+particles with y >= the vertical plane through the body axis (the scene's first body, or
+--body, or the bed centre without a body; --plane-y overrides), seen from -y; the soil
+(`kind` 0) coloured by sigma_zz (the 9th component of the row-major 3x3 stress, kPa, tension
+positive) or by the plastic strain, the walls light grey, the body particles grey and the body
+outlined (sph_paraview/body_outline.py, at each snapshot's time); a colour bar, the time, step
+and snapshot name. One colour range per field for all the chosen snapshots
+(sph_paraview/fields.py). DIR/renders.json lists the files with their snapshot,
+step, time, field and body outline (loops, bounds), and the ranges.
+
+A decomposed run (sph-mpi: one file per rank and snapshot) renders the same way: its ranks'
+grids are merged first.
+
+Exit status 0 when every PNG was written; 2 for a run directory without snapshots.xdmf or a
+readable scene.resolved.yaml, or a bad argument; 1 when ParaView failed. See
+validation/paraview/README.md.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import sph_paraview  # noqa: E402,F401  (puts validation/analysis on sys.path)
+from sph_analysis import snapshots as run_snapshots  # noqa: E402
+from sph_paraview import colour_range, fields, snapshot_times  # noqa: E402
+
+USAGE_ERROR, RENDER_ERROR = 2, 1
+TIME_TOLERANCE = 1e-9   # relative, between the reader's time values and the index's
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="render_sections.py", description=__doc__.split("\n")[1])
+    ap.add_argument("run_dir")
+    ap.add_argument("--out", help="where the PNG files go (default RUN_DIR/paraview)")
+    ap.add_argument("--snapshot", type=int, action="append", default=[],
+                    help="snapshot index in step order (-1: the last); repeatable; default all")
+    ap.add_argument("--field", action="append", choices=sorted(fields.FIELDS), default=[],
+                    help="repeatable; default sigma_zz and plastic_strain")
+    ap.add_argument("--size", type=int, nargs=2, default=[1280, 720], metavar=("W", "H"))
+    ap.add_argument("--plane-y", type=float, help="the section's plane y (m)")
+    ap.add_argument("--body", help="the body whose axis the plane goes through")
+    ap.add_argument("--reader", default="Xdmf3ReaderS")
+    args = ap.parse_args(argv)
+    if min(args.size) < 64:
+        ap.error("--size: at least 64 x 64 pixels")
+    return args
+
+
+class UsageError(Exception):
+    pass
+
+
+def plane_y(scene, args):
+    if args.plane_y is not None:
+        return args.plane_y
+    try:
+        body = scene.body(args.body)
+    except KeyError as err:
+        raise UsageError(str(err).strip("'\"")) from err
+    return body.position_xy_m[1] if body is not None else 0.5 * scene.bed_size_m[1]
+
+
+def reader_time(reader_times, snapshot):
+    """The reader's time value of a snapshot (the XDMF Time the index gives it)."""
+    best = min(reader_times, key=lambda t: abs(t - snapshot.time_s))
+    if abs(best - snapshot.time_s) > TIME_TOLERANCE * max(1.0, abs(snapshot.time_s)):
+        raise RuntimeError(f"{snapshot.name}: time {snapshot.time_s} s is not among the "
+                           f"reader's times {reader_times}")
+    return best
+
+
+def render(args):
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    from sph_paraview import body_outline, section_pipeline, section_view, xdmf_readers
+
+    run_dir = os.path.abspath(args.run_dir)
+    xdmf = os.path.join(run_dir, "snapshots.xdmf")
+    if not os.path.isfile(xdmf):
+        hint = (" (the run failed: its index is snapshots.xdmf.incomplete)"
+                if os.path.isfile(xdmf + ".incomplete") else "")
+        raise UsageError(f"{xdmf}: no such file{hint}")
+    if args.reader not in xdmf_readers.available_readers():
+        raise UsageError(f"--reader {args.reader}: this ParaView has "
+                         f"{', '.join(xdmf_readers.available_readers())}")
+    try:
+        scene = run_snapshots.read_scene(run_dir)
+        chosen = snapshot_times.select(snapshot_times.snapshot_times(run_dir), args.snapshot)
+    except (run_snapshots.RunDirectoryError, IndexError) as err:
+        raise UsageError(str(err)) from err
+    y_plane = plane_y(scene, args)
+    chosen_fields = [fields.FIELDS[f] for f in (args.field or ["sigma_zz", "plastic_strain"])]
+    out = os.path.abspath(args.out or os.path.join(run_dir, "paraview"))
+    os.makedirs(out, exist_ok=True)
+
+    reader = xdmf_readers.open_xdmf(xdmf, args.reader)
+    known = xdmf_readers.times(reader)
+    times = [reader_time(known, s) for s in chosen]
+    section = section_pipeline.build_section(reader, y_plane)
+
+    samples = {f.name: [] for f in chosen_fields}
+    bounds = None
+    outlines = []
+    y_front = y_plane - scene.dp_m      # the outline in front of every particle drawn
+    for t in times:
+        body = xdmf_readers.fetch(section.body, t)
+        xz = (vtk_to_numpy(body.GetPoints().GetData())[:, [0, 2]]
+              if body.GetNumberOfPoints() else [])
+        outlines.append(body_outline.contour(xz, scene.dp_m, y_front))
+        soil = xdmf_readers.fetch(section.soil, t)
+        for f in chosen_fields:
+            array = soil.GetPointData().GetArray(f.array)
+            if array is not None:
+                samples[f.name].append(vtk_to_numpy(array))
+        section.clip.UpdatePipeline(t)
+        b = section.clip.GetDataInformation().GetBounds()
+        if b[0] <= b[1]:
+            bounds = list(b) if bounds is None else [
+                min(bounds[i], b[i]) if i % 2 == 0 else max(bounds[i], b[i]) for i in range(6)]
+    if bounds is None:
+        raise RuntimeError(f"no particle with y >= {y_plane} m in {xdmf}")
+    ranges = {f.name: colour_range.colour_range(f, samples[f.name]) for f in chosen_fields}
+
+    view = section_view.SectionView(section, scene.dp_m, args.size)
+    renders = []
+    try:
+        view.frame(bounds)
+        for f in chosen_fields:
+            view.colour(f, ranges[f.name])
+            for s, t, outline in zip(chosen, times, outlines):
+                view.set_outline(outline)
+                view.annotate(f"{scene.name}: {f.title}, soil in the plane y = "
+                              f"{y_plane * 1e3:.1f} mm (walls light grey, body grey, outlined)",
+                              f"t = {s.time_s * 1e3:.3f} ms  (step {s.step}, {s.name})")
+                name = snapshot_times.render_file_name(s, f.name)
+                view.save(os.path.join(out, name), t)
+                renders.append({"snapshot": s.name, "step": s.step, "time_s": s.time_s,
+                                "field": f.name, "file": name,
+                                "body_outline": {"loops": outline.GetNumberOfLines(),
+                                                 "bounds_m": list(outline.GetBounds())
+                                                 if outline.GetNumberOfPoints() else None}})
+    finally:
+        view.close()
+    index = {"run_dir": run_dir, "xdmf": xdmf, "reader": args.reader, "plane_y_m": y_plane,
+             "dp_m": scene.dp_m, "size": args.size,
+             "fields": {f.name: {"array": f.array, "title": f.title,
+                                 "range": list(ranges[f.name])} for f in chosen_fields},
+             "renders": renders}
+    with open(os.path.join(out, "renders.json"), "w", encoding="utf-8") as fh:
+        json.dump(index, fh, indent=1)
+    return out, renders
+
+
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        out, renders = render(args)
+    except UsageError as err:
+        print(f"render_sections.py: {err}", file=sys.stderr)
+        return USAGE_ERROR
+    except RuntimeError as err:
+        print(f"render_sections.py: ParaView failed: {err}", file=sys.stderr)
+        return RENDER_ERROR
+    print(f"render_sections.py: {len(renders)} PNG files in {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

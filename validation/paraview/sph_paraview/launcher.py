@@ -1,0 +1,67 @@
+"""Running a pvpython script from Debian's /usr/bin/python3 (the report, the tests), headless.
+
+pvpython is the one on PATH, or the file the environment variable SPH_PVPYTHON names. Debian's
+ParaView 5.11 renders only through an X server (pvbatch --force-offscreen-rendering and
+pvpython without DISPLAY abort: "bad X server connection"), so a script that renders runs
+under `xvfb-run -a` (a private X server on a free display number) when xvfb-run is installed,
+else directly on the DISPLAY the environment gives. A script that only reads data needs no
+X server (display=False). find_launcher raises ParaViewMissing with the reason and the Debian
+packages to install when what is needed is not there.
+"""
+
+import dataclasses
+import os
+import shutil
+import subprocess
+
+PVPYTHON_VARIABLE = "SPH_PVPYTHON"
+INSTALL_HINT = ("Debian: paraview python3-paraview xvfb, e.g. "
+                "scripts/install-deps.sh --with-paraview")
+XVFB_SCREEN = "-screen 0 1920x1080x24"
+
+
+class ParaViewMissing(RuntimeError):
+    """pvpython, or the X server a render needs, is not there; str() says which."""
+
+
+@dataclasses.dataclass
+class Launcher:
+    pvpython: str
+    xvfb_run: str = None     # None: pvpython runs directly
+
+    def command(self, script, args=()):
+        """The command line running script with args under pvpython (and xvfb-run)."""
+        line = [self.pvpython, os.path.abspath(script), *[str(a) for a in args]]
+        if self.xvfb_run:
+            line = [self.xvfb_run, "-a", "-s", XVFB_SCREEN] + line
+        return line
+
+    def run(self, script, args=(), timeout=600):
+        """subprocess.CompletedProcess of the script (text output captured)."""
+        return subprocess.run(self.command(script, args), capture_output=True, text=True,
+                              timeout=timeout)
+
+
+def find_launcher(display=True, environ=None):
+    """A Launcher for scripts that render (display=True) or only read; raises ParaViewMissing."""
+    environ = os.environ if environ is None else environ
+    path = environ.get("PATH", os.defpath)
+    named = environ.get(PVPYTHON_VARIABLE)
+    if named:
+        if not (os.path.isfile(named) and os.access(named, os.X_OK)):
+            raise ParaViewMissing(f"{PVPYTHON_VARIABLE}={named} is not an executable file")
+        pvpython = named
+    else:
+        pvpython = shutil.which("pvpython", path=path)
+        if not pvpython:
+            raise ParaViewMissing(f"pvpython not found on PATH (set {PVPYTHON_VARIABLE}, or "
+                                  f"install it: {INSTALL_HINT})")
+    if not display:
+        return Launcher(pvpython)
+    xvfb_run = shutil.which("xvfb-run", path=path)
+    if xvfb_run:
+        return Launcher(pvpython, xvfb_run)
+    if environ.get("DISPLAY"):
+        return Launcher(pvpython)
+    raise ParaViewMissing("ParaView renders need an X server: xvfb-run not found and DISPLAY "
+                          f"not set ({INSTALL_HINT})")
