@@ -4,6 +4,7 @@ file(GLOB SPH_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/scene/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/particles/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/bodies/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/run/*.cpp)
 add_library(sph_core STATIC ${SPH_CORE_SOURCES})
 target_include_directories(sph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

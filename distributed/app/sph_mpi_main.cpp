@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "sph/distributed/gpu_rank_memory.hpp"
 #include "sph/distributed/mpi_domain.hpp"
 #include "sph/distributed/mpi_run_group.hpp"
 #include "sph/distributed/mpi_session.hpp"
@@ -89,6 +90,19 @@ int usable_gpus() {
   int count = 0;
   while (count < 64 && sph::solver::gpu_usable(nullptr, count)) ++count;
   return count;
+}
+
+/// GPU memory of this rank's device for the ranks that share it (rank r takes GPU local_rank
+/// mod GPUs). Throws SceneError over budget; nothing to check without a GPU.
+void check_gpu_memory(const sph::Scene& scene, const sph::distributed::MpiSession& mpi,
+                      sph::solver::GpuPrecision precision) {
+  const int gpus = usable_gpus();
+  if (gpus == 0) return;  // every_rank_has_a_gpu names the rank
+  const int device = mpi.local_rank() % gpus;
+  int sharing = 0;
+  for (int r = 0; r < mpi.local_size(); ++r) sharing += r % gpus == device ? 1 : 0;
+  sph::distributed::check_gpu_rank_memory(scene, mpi.size(), sharing, sph::solver::gpu_free_memory_bytes(device),
+                                          precision, device);
 }
 
 /// Every rank needs a GPU for --engine gpu: a rank without one is named (collective).
@@ -264,6 +278,7 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
     a.engine = engine.gpu ? "gpu" : "cpu";
     a.precision = engine.precision;
     check_host_memory(scene, mpi, a.engine == "gpu", sph::solver::gpu_precision_from_option(a.precision));
+    if (a.engine == "gpu") check_gpu_memory(scene, mpi, sph::solver::gpu_precision_from_option(a.precision));
   } catch (const std::exception& e) {
     status = kExitBadInput;
     message = e.what();
@@ -308,6 +323,7 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   try {
     scene = sph::load_scene(a.scene_path);
     check_host_memory(scene, mpi, a.engine == "gpu", sph::solver::gpu_precision_from_option(a.precision));
+    if (a.engine == "gpu") check_gpu_memory(scene, mpi, sph::solver::gpu_precision_from_option(a.precision));
   } catch (const sph::SceneError& e) {
     status = kExitBadInput;
     message = e.what();

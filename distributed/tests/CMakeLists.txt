@@ -30,7 +30,7 @@ function(sph_add_mpi_test name)
 endfunction()
 
 sph_add_mpi_test(test_distributed_unit LABEL unit RANKS "1;2;3" SOURCES test_collectives.cpp)
-sph_add_mpi_test(test_decomposition LABEL unit RANKS "1;2;3" SOURCES test_decomposition.cpp)
+sph_add_mpi_test(test_decomposition LABEL unit RANKS "1;2;3" SOURCES test_decomposition.cpp test_gpu_rank_memory.cpp)
 # GPU ranks sharing the host's GPU (label gpu: skipped without one, scripts/gpu-check.sh runs them).
 sph_add_mpi_test(test_gpu_ranks LABEL gpu RANKS "1;2;3" SOURCES test_gpu_ranks.cpp LIBS sph_solver TIMEOUT 900)
 foreach(np 1 2 3)

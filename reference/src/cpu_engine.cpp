@@ -10,7 +10,7 @@
 #include "block_sums.hpp"
 #include "sph/bodies/body_geometry.hpp"
 #include "sph/physics/artificial_terms.hpp"
-#include "sph/physics/drucker_prager.hpp"
+#include "sph/physics/constitutive/drucker_prager_model.hpp"
 #include "sph/physics/state_checks.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/watchdog.hpp"
@@ -45,44 +45,38 @@ double CpuEngine::bytes_per_particle(double smoothing_length_ratio, double skin_
 }
 
 CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions options)
-    : scene_(scene), options_(options), p_(std::move(particles)) {
+    : scene_(scene), options_(options), p_(std::move(particles)), core_(scene_) {
   if (options_.threads > 0) omp_set_num_threads(options_.threads);
   material_ = derived_material(scene_);
   dp_ = scene_.numerics.particle_spacing_m;
   h_ = scene_.smoothing_length_m();
   brute_force_ = scene_.numerics.neighbour_search == NeighbourSearch::brute_force;
-  max_speed_ = resolved_runaway_speed(scene_);
+  const double runaway_speed = core_.runaway_speed();
   const std::size_t n = p_.size();
   owned_ = n;
   // The watchdog's test of the initial state, before any pass could spread a bad value.
   if (options_.domain) {
-    double bad = particles_are_sane(p_, max_speed_) ? 0.0 : 1.0;
+    double bad = particles_are_sane(p_, runaway_speed) ? 0.0 : 1.0;
     global_max(&bad, 1);
     if (bad > 0) fail_unstable();
     global_count_ = options_.domain->global_particle_count(n);
-  } else if (!particles_are_sane(p_, max_speed_)) {
-    report_instability(p_, bodies_, scene_, 0, 0.0);
+  } else if (!particles_are_sane(p_, runaway_speed)) {
+    report_instability(p_, {}, scene_, 0, 0.0);
   }
-  for (auto* v : {&ax_, &ay_, &az_, &rxx_, &ryy_, &rzz_, &rxy_, &ryz_, &rxz_, &sound_speed_, &density_next_})
-    v->assign(n, 0.0);
-  const double c0 = p_wave_speed(material_, scene_.material.density_kg_m3);
-  std::fill(sound_speed_.begin(), sound_speed_.end(), c0);
+  for (auto* v : {&ax_, &ay_, &az_, &rxx_, &ryy_, &rzz_, &rxy_, &ryz_, &rxz_, &density_next_}) v->assign(n, 0.0);
+  double soil_mass = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (is_kind(p_.kind[i], ParticleKind::soil)) soil_mass_ += p_.mass[i];
-  global_sum(&soil_mass_, 1);
-
-  const double z_surface = bed_surface_z(scene_);
-  for (const BodyParams& b : scene_.bodies) {
-    bodies_.push_back(make_host_rigid_body(b, z_surface));
-    release(bodies_.back());  // the scene's velocity unless the driver holds it for settling
-  }
+    if (is_kind(p_.kind[i], ParticleKind::soil)) soil_mass += p_.mass[i];
+  global_sum(&soil_mass, 1);
+  core_.set_soil_mass(soil_mass);
+  core_.release_bodies();  // the scene's velocity unless the driver holds them for settling
   update_body_particles();
   rebuild_neighbours();
   // Initial state: the stress returned to the yield surface if it is inadmissible (as the GPU
   // engine's first zero-length constitutive pass does), R and c from it, a^0 from a first
   // momentum pass.
   for (std::size_t i = 0; i < owned_; ++i) {
-    const Sym3<double> s = return_to_yield_surface(
+    const Sym3<double> s = DruckerPragerModel::admissible(
         Sym3<double>{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]}, material_);
     p_.sxx[i] = s.xx; p_.syy[i] = s.yy; p_.szz[i] = s.zz; p_.sxy[i] = s.xy; p_.syz[i] = s.yz; p_.sxz[i] = s.xz;
     const Sym3<double> r = artificial_stress(s, p_.density[i], scene_.numerics.artificial_stress_epsilon);
@@ -91,6 +85,7 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
   refresh_ghosts(HaloStage::momentum);
   pass_momentum();
   reduce_body_forces();
+  core_.close_kick(viscous_powers_, artificial_stress_powers_, 0.0, 1.0);  // v^0: no closing kick before
 }
 
 void CpuEngine::resize_particles(std::size_t n, std::size_t owned) {
@@ -100,10 +95,11 @@ void CpuEngine::resize_particles(std::size_t n, std::size_t owned) {
 }
 
 void CpuEngine::fail_unstable() {
-  if (!options_.domain) report_instability(p_, bodies_, scene_, step_, time_);
+  if (!options_.domain) report_instability(p_, core_.bodies(), scene_, core_.step(), core_.time());
   ParticleSet owned = p_;
   owned.resize(owned_);  // the ghosts are other subdomains' to report
-  throw SimulationUnstable(options_.domain->agree_on_instability(find_instability(owned, bodies_, scene_, step_, time_)));
+  throw SimulationUnstable(options_.domain->agree_on_instability(
+      find_instability(owned, core_.bodies(), scene_, core_.step(), core_.time())));
 }
 
 CpuEngine::~CpuEngine() = default;
@@ -115,17 +111,16 @@ std::string CpuEngine::device_description() const {
 }
 
 void CpuEngine::release_bodies() {
-  for (HostRigidBody& b : bodies_) release(b);
+  core_.release_bodies();
   update_body_particles();
 }
 
 void CpuEngine::hold_bodies() {
-  for (HostRigidBody& b : bodies_) hold(b);
+  core_.hold_bodies();
   update_body_particles();
 }
 
-void CpuEngine::compute_time_step() {
-  // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
+void CpuEngine::particle_maxima(double& speed_max2, double& accel_max2) {
   const std::size_t n = owned_;
   double vmax2 = 0, amax2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
@@ -135,34 +130,25 @@ void CpuEngine::compute_time_step() {
     if (is_kind(p_.kind[i], ParticleKind::soil))
       amax2 = std::max(amax2, ax_[i] * ax_[i] + ay_[i] * ay_[i] + az_[i] * az_[i]);
   }
-  if (options_.domain) {
-    double m[2] = {vmax2, amax2};
-    global_max(m, 2);
-    vmax2 = m[0];
-    amax2 = m[1];
-  }
-  const double g = scene_.numerics.gravity_m_s2;
-  for (const HostRigidBody& b : bodies_) {
-    const Vec3<double> a = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g};
-    amax2 = std::max(amax2, norm2(a));
-  }
-  const double c0 = p_wave_speed(material_, scene_.material.density_kg_m3);
-  double dt = scene_.numerics.cfl_number * h_ / (c0 + std::sqrt(vmax2));
-  if (amax2 > 0) dt = std::min(dt, scene_.numerics.force_time_step_factor * std::sqrt(h_ / std::sqrt(amax2)));
-  dt_ = dt;
+  double m[2] = {vmax2, amax2};
+  global_max(m, 2);
+  speed_max2 = m[0];
+  accel_max2 = m[1];
 }
 
 void CpuEngine::kick(double half_dt, bool closing) {
   const std::size_t n = owned_;
-  const double damping = settling_ ? std::exp(-scene_.initial_state.settling_damping_per_s * half_dt) : 1.0;
-  const double max_speed2 = max_speed_ * max_speed_;
+  const bool settling = core_.settling();
+  const double damping = core_.kick_damping(half_dt);
+  const double max_speed2 = core_.runaway_speed() * core_.runaway_speed();
+  if (!closing) core_.open_kick(half_dt);
   // sums: kinetic energy removed by the damping; soil particles failing the watchdog (closing kick)
   double sums[2];
   ordered_block_sums(n, 2, false, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
     for (std::size_t i = first; i < last; ++i) {
       if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
       double vx = p_.vx[i] + half_dt * ax_[i], vy = p_.vy[i] + half_dt * ay_[i], vz = p_.vz[i] + half_dt * az_[i];
-      if (settling_) {
+      if (settling) {
         const double e0 = vx * vx + vy * vy + vz * vz;
         vx *= damping; vy *= damping; vz *= damping;
         out[0] += 0.5 * p_.mass[i] * (1.0 - damping * damping) * e0;
@@ -172,16 +158,10 @@ void CpuEngine::kick(double half_dt, bool closing) {
     }
   });
   global_sum(sums, 2);
-  accumulated_.damping_removed += sums[0];
+  core_.add_damping_removed(sums[0]);
   unstable_ += sums[1];
-  const Vec3<double> gravity{0.0, 0.0, -scene_.numerics.gravity_m_s2};
-  for (HostRigidBody& b : bodies_) sph::kick(b, gravity, half_dt);
-  // Impulses for the momentum check: same half-step weights as the velocities.
-  wall_impulse_ += half_dt * wall_force_;
-  double body_mass = 0;
-  for (const HostRigidBody& b : bodies_)
-    if (b.state.motion == BodyMotion::vertical || b.state.motion == BodyMotion::free) body_mass += b.state.mass;
-  gravity_impulse_ += half_dt * (soil_mass_ + body_mass) * gravity;
+  core_.kick_bodies(half_dt);
+  if (closing) core_.close_kick(viscous_powers_, artificial_stress_powers_, half_dt, damping);
   update_body_particles();
 }
 
@@ -194,17 +174,18 @@ void CpuEngine::drift(double dt) {
     p_.y[i] += dt * p_.vy[i];
     p_.z[i] += dt * p_.vz[i];
   }
-  for (HostRigidBody& b : bodies_) sph::drift(b.state, dt);
+  core_.drift_bodies(dt);
   update_body_particles();
 }
 
 void CpuEngine::update_body_particles() {
-  if (bodies_.empty()) return;
+  const std::vector<HostRigidBody>& bodies = core_.bodies();
+  if (bodies.empty()) return;
   const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_kind(p_.kind[i], ParticleKind::body)) continue;
-    const RigidBodyState<double>& b = bodies_[static_cast<std::size_t>(p_.body_id[i])].state;
+    const RigidBodyState<double>& b = bodies[static_cast<std::size_t>(p_.body_id[i])].state;
     const Vec3<double> r = rotate(b.orientation, Vec3<double>{p_.body_rx[i], p_.body_ry[i], p_.body_rz[i]});
     const Vec3<double> x = b.position + r;
     const Vec3<double> v = point_velocity(b, x);
@@ -242,7 +223,7 @@ void CpuEngine::rebuild_neighbours() {
     apply(p_.sxy); apply(p_.syz); apply(p_.sxz); apply(p_.plastic_strain); apply(p_.kind);
     apply(p_.body_id); apply(p_.id); apply(p_.body_rx); apply(p_.body_ry); apply(p_.body_rz);
     apply(ax_); apply(ay_); apply(az_); apply(rxx_); apply(ryy_); apply(rzz_);
-    apply(rxy_); apply(ryz_); apply(rxz_); apply(sound_speed_);
+    apply(rxy_); apply(ryz_); apply(rxz_);
   }
   if (options_.domain) options_.domain->build_halo(*this);
   x_built_ = p_.x;
@@ -266,7 +247,8 @@ void CpuEngine::build_list_from_built_positions() {
 
 void CpuEngine::reduce_body_forces() {
   // F = sum_k m_k a_k over the body's particles (Eqs. 30-31), torque about R0 (Eq. 28).
-  const std::size_t nb = bodies_.size();
+  const std::vector<HostRigidBody>& bodies = core_.bodies();
+  const std::size_t nb = bodies.size();
   const std::size_t n = owned_;
   std::vector<double> sums(nb * 6 + 3, 0.0);  // per body F, tau; then the wall force
   ordered_block_sums(n, sums.size(), false, block_partials_, sums.data(),
@@ -276,7 +258,7 @@ void CpuEngine::reduce_body_forces() {
                          const Vec3<double> f{p_.mass[i] * ax_[i], p_.mass[i] * ay_[i], p_.mass[i] * az_[i]};
                          if (is_kind(k, ParticleKind::body)) {
                            const std::size_t b = static_cast<std::size_t>(p_.body_id[i]);
-                           const Vec3<double> r = Vec3<double>{p_.x[i], p_.y[i], p_.z[i]} - bodies_[b].state.position;
+                           const Vec3<double> r = Vec3<double>{p_.x[i], p_.y[i], p_.z[i]} - bodies[b].state.position;
                            const Vec3<double> t = cross(r, f);
                            s[6 * b + 0] += f.x; s[6 * b + 1] += f.y; s[6 * b + 2] += f.z;
                            s[6 * b + 3] += t.x; s[6 * b + 4] += t.y; s[6 * b + 5] += t.z;
@@ -286,20 +268,13 @@ void CpuEngine::reduce_body_forces() {
                        }
                      });
   global_sum(sums.data(), sums.size());
-  for (std::size_t b = 0; b < nb; ++b) {
-    bodies_[b].force = {sums[6 * b], sums[6 * b + 1], sums[6 * b + 2]};
-    bodies_[b].torque = {sums[6 * b + 3], sums[6 * b + 4], sums[6 * b + 5]};
-  }
-  // The walls' action on the rest is minus the rest's action on the walls.
-  wall_force_ = {-sums[6 * nb], -sums[6 * nb + 1], -sums[6 * nb + 2]};
+  core_.set_loads(sums.data(), {sums[6 * nb], sums[6 * nb + 1], sums[6 * nb + 2]});
 }
 
 void CpuEngine::step(double time_limit) {
-  compute_time_step();
-  const bool last = time_ + dt_ >= time_limit;
-  dt_ = step_within(time_, dt_, time_limit);
-  const double dt = dt_;
-  const double viscous_before = viscous_power_total_, as_before = as_power_total_;
+  double speed_max2 = 0, accel_max2 = 0;
+  particle_maxima(speed_max2, accel_max2);
+  const double dt = core_.begin_step(speed_max2, accel_max2, time_limit);
   unstable_ = 0;
   kick(0.5 * dt, false);
   drift(0.5 * dt);
@@ -312,31 +287,24 @@ void CpuEngine::step(double time_limit) {
   pass_momentum();
   reduce_body_forces();
   kick(0.5 * dt, true);
-  // Trapezoidal accumulation of the pair-term powers (the kicks use the same weights).
-  accumulated_.viscous_dissipated += 0.5 * dt * (viscous_before + viscous_power_total_);
-  accumulated_.artificial_stress_work += 0.5 * dt * (as_before + as_power_total_);
-  time_ = last ? time_limit : time_ + dt;
-  ++step_;
-  if (unstable_ > 0 || !bodies_are_sane(bodies_, max_speed_)) fail_unstable();
+  core_.end_step();
+  if (unstable_ > 0 || !core_.bodies_are_sane()) fail_unstable();
 }
 
 StepDiagnostics CpuEngine::diagnostics() {
   StepDiagnostics d;
-  d.step = step_;
-  d.time_s = time_;
-  d.dt_s = dt_;
   const double g = scene_.numerics.gravity_m_s2;
   const std::size_t n = owned_;
   double vmax2 = 0;
   // sums: kinetic, gravitational, elastic energy, momentum x y z; particles failing the watchdog
   // (only a state no step has checked yet can hold one: the initial state)
   double sums[7];
-  const double max_speed2 = max_speed_ * max_speed_;
+  const double max_speed2 = core_.runaway_speed() * core_.runaway_speed();
   ordered_block_sums(n, 7, false, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
     double local_vmax2 = 0;
     for (std::size_t i = first; i < last; ++i) {
       const Sym3<double> s{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
-      out[2] += p_.mass[i] / p_.density[i] * elastic_energy_density(s, material_);
+      out[2] += p_.mass[i] / p_.density[i] * DruckerPragerModel::elastic_energy(s, material_);
       if (!stress_is_finite(s) || !density_is_sane(p_.density[i])) out[6] += 1.0;
       if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
       const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
@@ -354,22 +322,18 @@ StepDiagnostics CpuEngine::diagnostics() {
   });
   global_sum(sums, 7);
   global_max(&vmax2, 1);
-  if (sums[6] > 0 || !bodies_are_sane(bodies_, max_speed_)) fail_unstable();
-  d.energy = accumulated_;
+  if (sums[6] > 0 || !core_.bodies_are_sane()) fail_unstable();
   d.energy.kinetic_soil = sums[0];
   d.energy.gravitational = sums[1];
   d.energy.elastic = sums[2];
   d.momentum = {sums[3], sums[4], sums[5]};
-  add_bodies(d, bodies_, g, vmax2);
-  d.max_speed = std::sqrt(vmax2);
-  d.wall_impulse = wall_impulse_;
-  d.gravity_impulse = gravity_impulse_;
+  core_.add_diagnostics(d, vmax2);
   return d;
 }
 
 std::vector<BodyDiagnostics> CpuEngine::body_diagnostics() {
   std::vector<BodyDiagnostics> out;
-  for (const HostRigidBody& b : bodies_) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
+  for (const HostRigidBody& b : core_.bodies()) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
   return out;
 }
 
@@ -379,10 +343,7 @@ void CpuEngine::copy_particles(ParticleSet& out) {
 }
 
 void CpuEngine::save_state(EngineState& out) {
-  std::vector<BodyState> bodies;
-  for (const HostRigidBody& b : bodies_) bodies.push_back(body_state(b));
-  out = common_state(*this, dt_, settling_, std::move(bodies), accumulated_, wall_force_, wall_impulse_,
-                     gravity_impulse_);
+  out = core_.save(*this);
   if (!options_.domain) {
     save_particle_state(out.data);
     return;
@@ -403,9 +364,6 @@ void CpuEngine::save_particle_state(StateRecord& r) const {
   r.set_array("x_built", x_built_);
   r.set_array("y_built", y_built_);
   r.set_array("z_built", z_built_);
-  r.set_real("viscous_power_total_w", viscous_power_total_);
-  r.set_real("artificial_stress_power_total_w", as_power_total_);
-  r.set_real("soil_mass_kg", soil_mass_);
   r.set_integer("neighbour_list_builds", static_cast<std::int64_t>(list_builds_));
   r.set_real("option_skin_ratio", options_.skin_ratio);
   r.set_integer("option_sort_particles", options_.sort_particles ? 1 : 0);
@@ -413,16 +371,8 @@ void CpuEngine::save_particle_state(StateRecord& r) const {
 }
 
 void CpuEngine::restore_state(const EngineState& s) {
-  require_compatible(s, name(), precision(), particle_count(), bodies_.size());
-  const bool decomposed = s.data.integers.count("ranks") > 0;
-  if (decomposed && !options_.domain)
-    throw std::runtime_error("cannot restore the engine state from " + s.data.source + ": it was saved by a run "
-                             "decomposed over " + std::to_string(s.data.integer("ranks")) +
-                             " MPI ranks; continue it with mpirun -np " + std::to_string(s.data.integer("ranks")) +
-                             " sph-mpi run --restart DIR");
-  if (!decomposed && options_.domain)
-    throw std::runtime_error("cannot restore the engine state from " + s.data.source +
-                             ": it was saved by a run of one process; continue it with sph run --restart DIR");
+  require_compatible(s, name(), precision(), particle_count(), core_.bodies().size());
+  EngineCore::require_same_decomposition(s, options_.domain != nullptr);
   // A subdomain's part of the gathered record (the domain takes its own state from it).
   const StateRecord local = options_.domain ? options_.domain->scatter_state(s.data) : StateRecord{};
   const StateRecord& r = options_.domain ? local : s.data;
@@ -446,26 +396,13 @@ void CpuEngine::restore_state(const EngineState& s) {
     a[c] = r.array<double>(a_names[c], n);
     built[c] = r.array<double>(built_names[c], n);
   }
-  const double viscous = r.real("viscous_power_total_w"), as = r.real("artificial_stress_power_total_w");
-  const double soil_mass = r.real("soil_mass_kg");
   const auto builds = static_cast<std::size_t>(r.integer("neighbour_list_builds"));
 
   p_ = std::move(p);
   ax_ = std::move(a[0]); ay_ = std::move(a[1]); az_ = std::move(a[2]);
   x_built_ = std::move(built[0]); y_built_ = std::move(built[1]); z_built_ = std::move(built[2]);
-  resize_particles(n, owned);  // R, c and the scratch to the saved size (each step rewrites them first)
-  for (std::size_t b = 0; b < bodies_.size(); ++b) restore_body_state(bodies_[b], s.bodies[b]);
-  step_ = s.step;
-  time_ = s.time_s;
-  dt_ = s.dt_s;
-  settling_ = s.settling;
-  accumulated_ = s.accumulated;
-  wall_force_ = s.wall_force;
-  wall_impulse_ = s.wall_impulse;
-  gravity_impulse_ = s.gravity_impulse;
-  viscous_power_total_ = viscous;
-  as_power_total_ = as;
-  soil_mass_ = soil_mass;
+  resize_particles(n, owned);  // R and the scratch to the saved size (each step rewrites them first)
+  core_.restore(s);
   list_builds_ = builds;
   build_list_from_built_positions();
 }

@@ -94,8 +94,10 @@ struct StepScalars {
   unsigned int max_speed2_bits;   ///< soil |v^{n+1}|^2 as float bits (non-negative floats order as ints)
   unsigned int max_accel2_bits;   ///< soil |a^{n+1}|^2
   double plastic_work;            ///< sum (m/rho) w_p over the step
-  double viscous_power;           ///< sum m v . a_visc (work rate on particles)
-  double artificial_stress_power; ///< sum m v . a_as
+  double viscous_power;           ///< P of the viscous term: sum m v . a_visc (pair_term_work.hpp)
+  double viscous_along_acceleration;  ///< its Q: sum over soil of m a . a_visc
+  double artificial_stress_power; ///< P of the artificial stress: sum m v . a_as
+  double artificial_stress_along_acceleration;  ///< its Q
   double damping_removed;         ///< kinetic energy removed by settling damping
   double wall_force[3];           ///< sum over walls of m a (action of the rest on the walls)
   double body[kMaxBodies][6];     ///< force and torque on each body

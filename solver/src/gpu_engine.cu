@@ -42,19 +42,14 @@ CellView GpuEngineT<Real>::cell_view() const {
 
 template <class Real>
 template <class F>
-void GpuEngineT<Real>::with_device_kernel(F&& f) const {
-  const Real h = static_cast<Real>(h_);
-  switch (scene_.numerics.kernel) {
-    case KernelKind::cubic_spline: f(CubicSplineKernel<Real>(h)); break;
-    case KernelKind::wendland_c2: f(WendlandC2Kernel<Real>(h)); break;
-    case KernelKind::hyperbolic:
-    default: f(HyperbolicKernel<Real>(h)); break;
-  }
+void GpuEngineT<Real>::with_device_formulation(F&& f) const {
+  with_formulation(scene_.numerics.kernel, scene_.material.constitutive_model, scene_.numerics.boundary_treatment,
+                   static_cast<Real>(h_), std::forward<F>(f));
 }
 
 template <class Real>
 GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const GpuEngineOptions& options)
-    : scene_(scene), options_(options), n_(ps.size()), owned_(ps.size()) {
+    : scene_(scene), options_(options), n_(ps.size()), core_(scene_), owned_(ps.size()) {
   SPH_CUDA_CHECK(cudaSetDevice(options_.device));
   if (options_.profile_phases)
     for (PhaseTimer* t : {&sort_timer_, &integration_timer_, &pass_a_timer_, &pass_b_timer_}) t->enable();
@@ -68,17 +63,16 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
     throw std::invalid_argument("GPU engine: cells_per_search_radius must be 1, 2 or 3");
   search_radius_ = 2.0 * h_ + options_.skin_ratio * dp_;
   cell_size_ = search_radius_ / options_.cells_per_search_radius;
-  c0_ = p_wave_speed(m, scene_.material.density_kg_m3);
-  runaway_speed_ = resolved_runaway_speed(scene_);
+  const double runaway_speed = core_.runaway_speed();
   if (decomposed() && options_.whole_run == nullptr)
     throw std::invalid_argument("GPU engine: a subdomain engine needs the whole run's particles (whole_run)");
   // Body-frame offsets, body reach and soil mass are properties of the whole run's particles.
   const ParticleSet& whole = decomposed() ? *options_.whole_run : ps;
   // The watchdog's test of the initial state, before the sort or a pass could trip over it.
   if (!decomposed()) {
-    if (!particles_are_sane(ps, runaway_speed_)) report_instability(ps, {}, scene_, 0, 0.0);
+    if (!particles_are_sane(ps, runaway_speed)) report_instability(ps, {}, scene_, 0, 0.0);
   } else {
-    double bad = particles_are_sane(ps, runaway_speed_) ? 0.0 : 1.0;
+    double bad = particles_are_sane(ps, runaway_speed) ? 0.0 : 1.0;
     global_sum(&bad, 1);
     if (bad > 0) throw SimulationUnstable(options_.domain->agree_on_instability(find_instability(ps, {}, scene_, 0, 0.0)));
   }
@@ -116,11 +110,13 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
     const std::size_t all = whole.size();
     std::vector<Real> offsets;
     first_body_id_ = static_cast<std::uint32_t>(all);
+    double soil_mass = 0;
     for (std::size_t i = 0; i < all; ++i) {
-      if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::soil)) soil_mass_ += whole.mass[i];
+      if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::soil)) soil_mass += whole.mass[i];
       if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body))
         first_body_id_ = std::min(first_body_id_, static_cast<std::uint32_t>(whole.id[i]));
     }
+    core_.set_soil_mass(soil_mass);
     // Body-frame offsets indexed by id - first_body_id (bodies are generated last, contiguously).
     std::size_t body_particles = 0;
     for (std::size_t i = 0; i < all; ++i) body_particles += whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body);
@@ -157,9 +153,7 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
       << " bytes each on the device: increase numerics.particle_spacing_m or reduce domain.bed_size_m";
     throw std::runtime_error(s.str());
   }
-  const double z_surface = bed_surface_z(scene_);
-  for (const BodyParams& b : scene_.bodies) bodies_.push_back(make_host_rigid_body(b, z_surface));
-  body_reach_.assign(bodies_.size(), 0.0);
+  body_reach_.assign(core_.bodies().size(), 0.0);
   for (std::size_t i = 0; i < whole.size(); ++i)
     if (whole.kind[i] == static_cast<std::uint8_t>(ParticleKind::body)) {
       const double r = std::sqrt(whole.body_rx[i] * whole.body_rx[i] + whole.body_ry[i] * whole.body_ry[i] +
@@ -177,19 +171,20 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel (initial)");
   refresh_ghosts(HaloStage::momentum);
   pass_momentum(Real(0));
+  core_.close_kick(viscous_powers_, artificial_stress_powers_, 0.0, 1.0);  // v^0: no closing kick before
   options_.whole_run = nullptr;  // read only while constructing
   if (last_.unstable_count > 0) report_unstable();
 }
 
 template <class Real>
 void GpuEngineT<Real>::release_bodies() {
-  for (HostRigidBody& b : bodies_) release(b);
+  core_.release_bodies();
   set_body_particle_velocities();
 }
 
 template <class Real>
 void GpuEngineT<Real>::hold_bodies() {
-  for (HostRigidBody& b : bodies_) hold(b);
+  core_.hold_bodies();
   set_body_particle_velocities();
 }
 
@@ -205,9 +200,9 @@ void GpuEngineT<Real>::set_body_particle_velocities() {
 
 template <class Real>
 void GpuEngineT<Real>::upload_poses() {
-  if (bodies_.empty()) return;
+  if (core_.bodies().empty()) return;
   std::vector<BodyPose<Real>> poses;
-  for (const HostRigidBody& b : bodies_) {
+  for (const HostRigidBody& b : core_.bodies()) {
     const auto& s = b.state;
     BodyPose<Real> p;
     p.position = {Real(s.position.x), Real(s.position.y), Real(s.position.z)};
@@ -283,11 +278,12 @@ void GpuEngineT<Real>::sort_particles(double step_displacement) {
 
 template <class Real>
 void GpuEngineT<Real>::pass_strain_rate(Real dt) {
-  with_device_kernel([&](auto kernel) {
+  with_device_formulation([&](auto form) {
+    using Form = decltype(form);
     auto* pass_a = options_.strain_rate_loop == NeighbourLoop::warp_per_particle
-                       ? velocity_gradient_kernel_warp<Real, decltype(kernel), kBlock>
-                       : velocity_gradient_kernel<Real, decltype(kernel), kBlock>;
-    pass_a<<<blocks_for(n_), kBlock>>>(view(), cell_view(), kernel, material_, dt,
+                       ? velocity_gradient_kernel_warp<Real, Form, kBlock>
+                       : velocity_gradient_kernel<Real, Form, kBlock>;
+    pass_a<<<blocks_for(n_), kBlock>>>(view(), cell_view(), form, material_, dt,
                                        static_cast<Real>(scene_.numerics.artificial_stress_epsilon), scalars_.get());
   });
 }
@@ -296,61 +292,55 @@ template <class Real>
 void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
   pass_b_timer_.start();
-  with_device_kernel([&](auto kernel) {
+  const std::size_t body_count = core_.bodies().size();
+  with_device_formulation([&](auto form) {
+    using Form = decltype(form);
     MomentumParameters<Real> prm{};
     prm.smoothing_length = static_cast<Real>(h_);
     prm.viscosity_alpha = static_cast<Real>(scene_.numerics.viscosity_alpha);
     prm.viscosity_beta = static_cast<Real>(scene_.numerics.viscosity_beta);
     prm.artificial_stress_exponent = static_cast<Real>(scene_.numerics.artificial_stress_exponent);
-    prm.inv_w_dp = Real(1) / kernel.value(static_cast<Real>(dp_));
-    const Real constrained = material_.bulk_modulus + Real(4) * material_.shear_modulus / Real(3);
-    auto* pass_b = options_.force_loop == NeighbourLoop::warp_per_particle ? momentum_kernel_warp<Real, decltype(kernel), kBlock>
-                                              : momentum_kernel<Real, decltype(kernel), kBlock>;
-    pass_b<<<blocks_for(n_), kBlock>>>(view(), cell_view(), kernel, prm, constrained,
+    prm.inv_w_dp = Real(1) / form.kernel.value(static_cast<Real>(dp_));
+    auto* pass_b = options_.force_loop == NeighbourLoop::warp_per_particle ? momentum_kernel_warp<Real, Form, kBlock>
+                                                                           : momentum_kernel<Real, Form, kBlock>;
+    const double runaway = core_.runaway_speed();
+    pass_b<<<blocks_for(n_), kBlock>>>(view(), cell_view(), form, prm, static_cast<Real>(core_.sound_speed()),
                                        static_cast<Real>(scene_.numerics.gravity_m_s2), half_dt_next_kick,
-                                       static_cast<Real>(runaway_speed_ * runaway_speed_), options_.track_wall_reaction,
-                                       poses_.get(), static_cast<int>(bodies_.size()), scalars_.get());
+                                       static_cast<Real>(runaway * runaway), options_.track_wall_reaction,
+                                       poses_.get(), static_cast<int>(body_count), scalars_.get());
   });
   SPH_CUDA_CHECK_LAUNCH("momentum_kernel");
   pass_b_timer_.stop();
   SPH_CUDA_CHECK(cudaMemcpy(&last_, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   reduce_momentum_scalars();
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    bodies_[b].force = {last_.body[b][0], last_.body[b][1], last_.body[b][2]};
-    bodies_[b].torque = {last_.body[b][3], last_.body[b][4], last_.body[b][5]};
-  }
-  wall_force_ = {-last_.wall_force[0], -last_.wall_force[1], -last_.wall_force[2]};
-  max_speed_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_speed2_bits)));
-  max_accel_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_accel2_bits)));
-  viscous_power_ = -last_.viscous_power;
-  as_power_ = -last_.artificial_stress_power;
+  core_.set_loads(&last_.body[0][0], {last_.wall_force[0], last_.wall_force[1], last_.wall_force[2]});
+  soil_speed_max_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_speed2_bits)));
+  soil_accel_max_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_accel2_bits)));
+  viscous_powers_ = {last_.viscous_power, last_.viscous_along_acceleration};
+  artificial_stress_powers_ = {last_.artificial_stress_power, last_.artificial_stress_along_acceleration};
 }
 
 template <class Real>
 void GpuEngineT<Real>::step(double time_limit) {
-  // dt = C h / (c_s + |v|max), dt <= f sqrt(h / |a|max)   (SPEC 1)
   const double g = scene_.numerics.gravity_m_s2;
-  double vmax = max_speed_, amax = max_accel_, amax_particles = max_accel_;
-  for (std::size_t k = 0; k < bodies_.size(); ++k) {
-    const HostRigidBody& b = bodies_[k];
+  const std::vector<HostRigidBody>& bodies = core_.bodies();
+  double vmax = soil_speed_max_, amax_particles = soil_accel_max_;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const HostRigidBody& b = bodies[k];
     // Body particles: |V + Omega x r| <= |V| + |Omega| r_max; their acceleration is bounded by
-    // |F/M + g| + (|tau| / I_min + |Omega|^2) r_max.
+    // |F/M + g| + (|tau| / I_min + |Omega|^2) r_max (the sort's displacement bound).
     const double reach = body_reach_[k];
     const Vec3<double>& inertia = b.state.inertia_body;
     const double i_min = std::min(inertia.x, std::min(inertia.y, inertia.z));
     const double w = norm(b.state.angular_velocity);
     vmax = std::max(vmax, norm(b.state.velocity) + w * reach);
     const double linear = norm((1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -g});
-    amax = std::max(amax, linear);  // the time-step limit uses the bodies' linear acceleration, as the CPU engine
     amax_particles = std::max(amax_particles, linear + (b.state.motion == BodyMotion::free
                                                             ? (norm(b.torque) / i_min + w * w) * reach
                                                             : 0.0));
   }
-  double dt = scene_.numerics.cfl_number * h_ / (c0_ + vmax);
-  if (amax > 0) dt = std::min(dt, scene_.numerics.force_time_step_factor * std::sqrt(h_ / amax));
-  const bool last = time_ + dt >= time_limit;
-  dt = step_within(time_, dt, time_limit);
-  dt_ = dt;
+  // The time-step limit uses the bodies' linear acceleration (EngineCore::begin_step adds it).
+  const double dt = core_.begin_step(vmax * vmax, soil_accel_max_ * soil_accel_max_, time_limit);
   // Worst displacement of any particle this step: (|v|max + |a|max dt) dt. A sort makes its
   // cells wide enough for at least this whole step (2h + max(skin, 2.2 x this step)), so no
   // pair within 2h can be missed even when one step moves a particle more than skin/2.
@@ -360,23 +350,16 @@ void GpuEngineT<Real>::step(double time_limit) {
   if (resort > 0) sort_particles(step_displacement);
   displacement_bound_ += step_displacement;
 
-  const Vec3<double> gravity{0.0, 0.0, -g};
-  const double viscous_start = viscous_power_, as_start = as_power_;
   const Real half = static_cast<Real>(0.5 * dt);
-  const Real damping = settling_ ? static_cast<Real>(std::exp(-scene_.initial_state.settling_damping_per_s * 0.5 * dt))
-                                 : Real(1);
-  wall_impulse_ += 0.5 * dt * wall_force_;
-  double moving_body_mass = 0;
-  for (HostRigidBody& b : bodies_) {
-    sph::kick(b, gravity, 0.5 * dt);
-    sph::drift(b.state, 0.5 * dt);
-    if (b.state.motion == BodyMotion::vertical || b.state.motion == BodyMotion::free) moving_body_mass += b.state.mass;
-  }
-  gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
+  const double damping = core_.kick_damping(0.5 * dt);
+  const Real damping_real = static_cast<Real>(damping);
+  core_.open_kick(0.5 * dt);
+  core_.kick_bodies(0.5 * dt);
+  core_.drift_bodies(0.5 * dt);
   upload_poses();
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
   integration_timer_.start();
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, half, damping, false, poses_.get(),
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, half, damping_real, false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel");
   integration_timer_.stop();
@@ -389,9 +372,9 @@ void GpuEngineT<Real>::step(double time_limit) {
   SPH_CUDA_CHECK(cudaMemcpy(&first, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   double first_sums[2] = {first.plastic_work, first.damping_removed};
   global_sum(first_sums, 2);
-  accumulated_.plastic_dissipated += first_sums[0];
-  accumulated_.damping_removed += first_sums[1];
-  for (HostRigidBody& b : bodies_) sph::drift(b.state, 0.5 * dt);
+  core_.add_plastic_work(first_sums[0]);
+  core_.add_damping_removed(first_sums[1]);
+  core_.drift_bodies(0.5 * dt);
   upload_poses();
   integration_timer_.start();
   kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), Real(0), half, Real(1), true, poses_.get(),
@@ -401,45 +384,44 @@ void GpuEngineT<Real>::step(double time_limit) {
   refresh_ghosts(HaloStage::momentum);
   pass_momentum(half);
   const unsigned int unstable = last_.unstable_count;
-  for (HostRigidBody& b : bodies_) sph::kick(b, gravity, 0.5 * dt);
-  wall_impulse_ += 0.5 * dt * wall_force_;
-  gravity_impulse_ += 0.5 * dt * (soil_mass_ + moving_body_mass) * gravity;
+  core_.kick_bodies(0.5 * dt);
   upload_poses();
   SPH_CUDA_CHECK(cudaMemset(scalars_.get(), 0, sizeof(StepScalars)));
   integration_timer_.start();
-  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, Real(0), damping, false, poses_.get(),
+  kick_drift_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), half, Real(0), damping_real, false, poses_.get(),
                                                               body_offsets_.get(), first_body_id_, scalars_.get());
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (kick)");
   integration_timer_.stop();
   StepScalars last_kick{};
   SPH_CUDA_CHECK(cudaMemcpy(&last_kick, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
-  if (settling_) global_sum(&last_kick.damping_removed, 1);  // zero everywhere without damping
-  accumulated_.damping_removed += last_kick.damping_removed;
-  accumulated_.viscous_dissipated += 0.5 * dt * (viscous_start + viscous_power_);
-  accumulated_.artificial_stress_work += 0.5 * dt * (as_start + as_power_);
-  time_ = last ? time_limit : time_ + dt;
-  ++step_;
+  if (core_.settling()) global_sum(&last_kick.damping_removed, 1);  // zero everywhere without damping
+  core_.add_damping_removed(last_kick.damping_removed);
+  core_.close_kick(viscous_powers_, artificial_stress_powers_, 0.5 * dt, damping);
+  core_.end_step();
   ++phases_.steps;
   phases_.sort_ms += sort_timer_.collect();
   phases_.integration_ms += integration_timer_.collect();
   phases_.strain_rate_and_stress_ms += pass_a_timer_.collect();
   phases_.force_and_body_ms += pass_b_timer_.collect();
-  if (unstable > 0 || !bodies_are_sane(bodies_, runaway_speed_)) report_unstable();
+  if (unstable > 0 || !core_.bodies_are_sane()) report_unstable();
 }
 
 template <class Real>
 std::vector<BodyDiagnostics> GpuEngineT<Real>::body_diagnostics() {
   std::vector<BodyDiagnostics> out;
-  for (const HostRigidBody& b : bodies_) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
+  for (const HostRigidBody& b : core_.bodies()) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
   return out;
 }
 
 template <class Real>
 StepDiagnostics GpuEngineT<Real>::diagnostics() {
   SPH_CUDA_CHECK(cudaMemset(energy_sums_.get(), 0, sizeof(EnergySums)));
-  energy_kernel<Real, kBlock><<<blocks_for(n_), kBlock>>>(view(), material_,
-                                                          static_cast<Real>(scene_.numerics.gravity_m_s2),
-                                                          energy_sums_.get());
+  with_device_formulation([&](auto form) {
+    using Model = typename decltype(form)::Model;
+    energy_kernel<Real, Model, kBlock><<<blocks_for(n_), kBlock>>>(view(), material_,
+                                                                   static_cast<Real>(scene_.numerics.gravity_m_s2),
+                                                                   energy_sums_.get());
+  });
   SPH_CUDA_CHECK_LAUNCH("energy_kernel");
   EnergySums s{};
   SPH_CUDA_CHECK(cudaMemcpy(&s, energy_sums_.get(), sizeof s, cudaMemcpyDeviceToHost));
@@ -459,20 +441,11 @@ StepDiagnostics GpuEngineT<Real>::diagnostics() {
   // stops a run at the first bad step.
   if (s.non_finite > 0) report_unstable();
   StepDiagnostics d;
-  d.step = step_;
-  d.time_s = time_;
-  d.dt_s = dt_;
-  d.energy = accumulated_;
   d.energy.kinetic_soil = s.kinetic_soil;
   d.energy.gravitational = s.gravitational_soil;
   d.energy.elastic = s.elastic;
   d.momentum = {s.momentum[0], s.momentum[1], s.momentum[2]};
-  double vmax2 = static_cast<double>(bits_to_float(s.max_speed2_bits));
-  const double g = scene_.numerics.gravity_m_s2;
-  add_bodies(d, bodies_, g, vmax2);
-  d.max_speed = std::sqrt(vmax2);
-  d.wall_impulse = wall_impulse_;
-  d.gravity_impulse = gravity_impulse_;
+  core_.add_diagnostics(d, static_cast<double>(bits_to_float(s.max_speed2_bits)));
   return d;
 }
 

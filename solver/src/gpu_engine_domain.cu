@@ -143,19 +143,24 @@ void GpuEngineT<Real>::reduce_momentum_scalars() {
   if (!decomposed()) return;
   // Sums: each body's force and torque, the walls' force, the powers, the watchdog's count.
   std::vector<double> sums;
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
+  const std::size_t body_count = core_.bodies().size();
+  for (std::size_t b = 0; b < body_count; ++b)
     for (int c = 0; c < 6; ++c) sums.push_back(last_.body[b][c]);
   for (int c = 0; c < 3; ++c) sums.push_back(last_.wall_force[c]);
   sums.push_back(last_.viscous_power);
+  sums.push_back(last_.viscous_along_acceleration);
   sums.push_back(last_.artificial_stress_power);
+  sums.push_back(last_.artificial_stress_along_acceleration);
   sums.push_back(static_cast<double>(last_.unstable_count));
   global_sum(sums.data(), sums.size());
   std::size_t k = 0;
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
+  for (std::size_t b = 0; b < body_count; ++b)
     for (int c = 0; c < 6; ++c) last_.body[b][c] = sums[k++];
   for (int c = 0; c < 3; ++c) last_.wall_force[c] = sums[k++];
   last_.viscous_power = sums[k++];
+  last_.viscous_along_acceleration = sums[k++];
   last_.artificial_stress_power = sums[k++];
+  last_.artificial_stress_along_acceleration = sums[k++];
   last_.unstable_count = static_cast<unsigned int>(sums[k++]);
   // Maxima of |v|^2 and |a|^2 (as floats: every subdomain's value is a float, so the max is one).
   double maxima[2] = {static_cast<double>(bits_to_float(last_.max_speed2_bits)),

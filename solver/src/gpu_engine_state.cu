@@ -7,8 +7,9 @@ template <class Real>
 void GpuEngineT<Real>::report_unstable() {
   ParticleSet host;
   copy_particles(host);  // the owned particles only, when decomposed
-  if (!decomposed()) report_instability(host, bodies_, scene_, step_, time_);
-  throw SimulationUnstable(options_.domain->agree_on_instability(find_instability(host, bodies_, scene_, step_, time_)));
+  if (!decomposed()) report_instability(host, core_.bodies(), scene_, core_.step(), core_.time());
+  throw SimulationUnstable(options_.domain->agree_on_instability(
+      find_instability(host, core_.bodies(), scene_, core_.step(), core_.time())));
 }
 
 // The engine part of the state (EngineState::data), in the device's storage order and number
@@ -17,7 +18,8 @@ void GpuEngineT<Real>::report_unstable() {
 // tags, ids, the cell key of each particle from the last sort with the grid's dims, search radius
 // and cell size (restored as they were, the cell table is rebuilt from the keys: the candidates of
 // every particle and their order are those of the saving engine), the displacement bound since the
-// last sort (the next sort comes at the same step), and the maxima and powers of the last pass B.
+// last sort (the next sort comes at the same step), and the soil's maxima of the last pass B (the
+// next dt); the common part (EngineCore::save) carries the pair terms' powers.
 // R, pass A's density and the sort's order and scratch buffers are recomputed before being read.
 //
 // A subdomain of a decomposed run saves its owned particles only (no ghosts, no cell keys) and
@@ -28,21 +30,15 @@ void GpuEngineT<Real>::report_unstable() {
 template <class Real>
 void GpuEngineT<Real>::save_state(EngineState& out) {
   static_assert(sizeof(Real4<Real>) == 4 * sizeof(Real), "packed 4-vectors");
-  std::vector<BodyState> bodies;
-  for (const HostRigidBody& b : bodies_) bodies.push_back(body_state(b));
-  out = common_state(*this, dt_, settling_, std::move(bodies), accumulated_, wall_force_, wall_impulse_,
-                     gravity_impulse_);
+  out = core_.save(*this);
   StateRecord local;
   StateRecord& r = decomposed() ? local : out.data;
   save_particles(r);
   r.set_real("search_radius_m", search_radius_);
   r.set_real("cell_size_m", cell_size_);
   r.set_real("displacement_bound_m", displacement_bound_);
-  r.set_real("max_speed_m_s", max_speed_);
-  r.set_real("max_accel_m_s2", max_accel_);
-  r.set_real("viscous_power_w", viscous_power_);
-  r.set_real("artificial_stress_power_w", as_power_);
-  r.set_real("soil_mass_kg", soil_mass_);
+  r.set_real("soil_speed_max_m_s", soil_speed_max_);
+  r.set_real("soil_accel_max_m_s2", soil_accel_max_);
   r.set_integer("first_body_id", first_body_id_);
   r.set_integer("sorts", phases_.sorts);
   r.set_real("option_skin_ratio", options_.skin_ratio);
@@ -94,15 +90,8 @@ void GpuEngineT<Real>::save_particles(StateRecord& r) {
 
 template <class Real>
 void GpuEngineT<Real>::restore_state(const EngineState& s) {
-  require_compatible(s, name(), precision(), particle_count(), bodies_.size());
-  const bool saved_decomposed = s.data.integers.count("ranks") > 0;
-  if (saved_decomposed && !decomposed())
-    throw std::runtime_error("cannot restore the engine state from " + s.data.source + ": it was saved by " +
-                             std::to_string(s.data.integer("ranks")) + " MPI ranks (sph-mpi); continue it with mpirun -np " +
-                             std::to_string(s.data.integer("ranks")) + " sph-mpi run --restart");
-  if (!saved_decomposed && decomposed())
-    throw std::runtime_error("cannot restore the engine state from " + s.data.source +
-                             ": it was saved by one process; continue it with sph run --restart");
+  require_compatible(s, name(), precision(), particle_count(), core_.bodies().size());
+  EngineCore::require_same_decomposition(s, decomposed());
   // A subdomain's part of the gathered record (the domain takes its own state from it).
   const StateRecord local = decomposed() ? options_.domain->scatter_state(s.data) : StateRecord{};
   const StateRecord& r = decomposed() ? local : s.data;
@@ -167,22 +156,11 @@ void GpuEngineT<Real>::restore_state(const EngineState& s) {
   search_radius_ = r.real("search_radius_m");
   cell_size_ = r.real("cell_size_m");
   displacement_bound_ = r.real("displacement_bound_m");
-  max_speed_ = r.real("max_speed_m_s");
-  max_accel_ = r.real("max_accel_m_s2");
-  viscous_power_ = r.real("viscous_power_w");
-  as_power_ = r.real("artificial_stress_power_w");
-  soil_mass_ = r.real("soil_mass_kg");
+  soil_speed_max_ = r.real("soil_speed_max_m_s");
+  soil_accel_max_ = r.real("soil_accel_max_m_s2");
   phases_ = {};
   phases_.sorts = r.integer("sorts");
-  for (std::size_t b = 0; b < bodies_.size(); ++b) restore_body_state(bodies_[b], s.bodies[b]);
-  step_ = s.step;
-  time_ = s.time_s;
-  dt_ = s.dt_s;
-  settling_ = s.settling;
-  accumulated_ = s.accumulated;
-  wall_force_ = s.wall_force;
-  wall_impulse_ = s.wall_impulse;
-  gravity_impulse_ = s.gravity_impulse;
+  core_.restore(s);
   upload_poses();
   // A subdomain has no ghosts and no cell table yet: its first step sorts (and redistributes).
   if (decomposed()) displacement_bound_ = 1e300;

@@ -18,7 +18,9 @@
 #include "device_views.cuh"
 #include "gpu_kernels.cuh"
 #include "sph/bodies/host_rigid_body.hpp"
+#include "sph/run/engine_core.hpp"
 #include "sph/run/engine_state.hpp"
+#include "sph/run/halo_stage.hpp"
 #include "sph/run/watchdog.hpp"
 #include "sph/solver/gpu_domain.hpp"
 #include "sph/solver/gpu_engine.hpp"
@@ -93,11 +95,11 @@ class GpuEngineT final : public GpuEngine {
   void copy_particles(ParticleSet& out) override;
   void release_bodies() override;
   void hold_bodies() override;
-  void set_settling(bool on) override { settling_ = on; }
+  void set_settling(bool on) override { core_.set_settling(on); }
   void save_state(EngineState& out) override;
   void restore_state(const EngineState& state) override;
-  double time() const override { return time_; }
-  std::int64_t step_count() const override { return step_; }
+  double time() const override { return core_.time(); }
+  std::int64_t step_count() const override { return core_.step(); }
   /// All particles of the run: with a domain, those of every subdomain (ghosts not counted).
   std::size_t particle_count() const override { return decomposed() ? global_count_ : n_; }
   std::string name() const override { return "gpu"; }
@@ -125,13 +127,13 @@ class GpuEngineT final : public GpuEngine {
   void pass_strain_rate(Real dt);
   void pass_momentum(Real half_dt_next_kick);
   int octant_bits() const { return options_.sort_by_octant ? 3 : 0; }
+  /// f(Formulation) for the run's kernel (in Real), constitutive model and boundary treatment.
   template <class F>
-  void with_device_kernel(F&& f) const;
+  void with_device_formulation(F&& f) const;
   [[noreturn]] void report_unstable();
 
   // ---- A subdomain of a decomposed run (gpu_domain.hpp; gpu_engine_domain.cu). Without a
   // domain every one of these is a no-op and owned_ == n_. ----
-  enum class HaloStage { velocity_gradient, momentum };
   bool decomposed() const { return options_.domain != nullptr; }
   void global_sum(double* values, std::size_t k) {
     if (options_.domain) options_.domain->sum(values, k);
@@ -166,8 +168,9 @@ class GpuEngineT final : public GpuEngine {
   Scene scene_;
   GpuEngineOptions options_;
   std::size_t n_ = 0;
-  DruckerPragerMaterial<Real> material_;
-  double h_, dp_, c0_;
+  EngineCore core_;  ///< dt, bodies, impulses, energy accounting, the common state
+  DruckerPragerModel::Parameters<Real> material_;
+  double h_, dp_;
   double search_radius_;  ///< 2h + the margin for motion since the last sort
   double cell_size_;      ///< search_radius_ / options_.cells_per_search_radius
   // Particle state as packed 4-vectors (device_views.cuh).
@@ -184,8 +187,7 @@ class GpuEngineT final : public GpuEngine {
   int dims_[3] = {1, 1, 1};
   int sorted_key_buffer_ = 0;
   double displacement_bound_ = 1e300;  // forces a sort before the first pass
-  // Bodies.
-  std::vector<HostRigidBody> bodies_;
+  // Bodies (their state: core_).
   std::vector<double> body_reach_;  ///< largest distance of a body particle from its centre of mass
   DeviceBuffer<BodyPose<Real>> poses_;
   DeviceBuffer<Real> body_offsets_;
@@ -194,14 +196,8 @@ class GpuEngineT final : public GpuEngine {
   DeviceBuffer<StepScalars> scalars_;
   DeviceBuffer<EnergySums> energy_sums_;
   StepScalars last_{};
-  double max_speed_ = 0, max_accel_ = 0;
-  double runaway_speed_ = 0;        ///< watchdog bound (resolved_runaway_speed)
-  bool settling_ = false;
-  double time_ = 0, dt_ = 0;
-  std::int64_t step_ = 0;
-  EnergyBudget accumulated_;
-  double viscous_power_ = 0, as_power_ = 0, soil_mass_ = 0;
-  Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
+  double soil_speed_max_ = 0, soil_accel_max_ = 0;  ///< measured by the last pass B (after the coming kick)
+  PairTermPowers viscous_powers_, artificial_stress_powers_;  ///< of the last pass B
   PhaseTimer sort_timer_, integration_timer_, pass_a_timer_, pass_b_timer_;
   GpuPhaseTimes phases_;
   // Decomposed run: owned particles of this subdomain, of all subdomains; the halo.

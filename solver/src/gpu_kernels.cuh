@@ -1,8 +1,8 @@
 #pragma once
 // CUDA kernels of the GPU engine: one thread (or, for pass B, optionally one warp) per
 // particle, gathering over the cells around the particle's cell as contiguous x-rows of the
-// sorted order. The physics is the shared
-// pointwise code of sph/physics/.
+// sorted order. The physics is the shared pointwise code of sph/physics/, reached through
+// the run's Formulation (formulation.hpp): Form::kernel, Form::Model, Form::Boundary.
 #include <cstdint>
 #include <cstring>
 
@@ -10,8 +10,7 @@
 #include "sph/particles/particle_kind.hpp"
 #include "sph/physics/artificial_terms.hpp"
 #include "sph/physics/compensated_sum.hpp"
-#include "sph/physics/drucker_prager.hpp"
-#include "sph/physics/kernels.hpp"
+#include "sph/physics/formulation.hpp"
 #include "sph/physics/pair_terms.hpp"
 #include "sph/physics/state_checks.hpp"
 
@@ -143,17 +142,26 @@ struct StrainRateSums {
   Real density_rate = 0;
 };
 
-/// Adds neighbour j to particle i's sums if j is inside i's support.
-template <class Real, class Kernel>
+/// The PairSide (kind, body) of particle k, for the boundary treatment.
+template <class Real>
+__device__ inline PairSide side_of(const ParticleView<Real>& p, std::uint32_t k) {
+  const std::uint32_t tag = p.tag[k];
+  return PairSide{tag_kind(tag), tag_body(tag)};
+}
+
+/// Adds neighbour j to particle i's sums if j is inside i's support and the boundary treatment
+/// lets it in.
+template <class Real, class Form>
 __device__ inline void add_strain_rate_pair(const ParticleView<Real>& p, std::uint32_t i, const Real4<Real>& xi,
-                                            const Real4<Real>& vi, std::uint32_t j, const Kernel& kernel,
+                                            const Real4<Real>& vi, std::uint32_t j, const Form& form,
                                             Real support2, StrainRateSums<Real>& sums) {
   const Real4<Real> xj = p.position_mass[j];
   const Vec3<Real> x_ij{xi.x - xj.x, xi.y - xj.y, xi.z - xj.z};
   const Real r2 = norm2(x_ij);
   if (r2 >= support2 || j == i || r2 == Real(0)) return;
+  if (!Form::Boundary::in_strain_rate(side_of(p, i), [&] { return side_of(p, j); })) return;
   const Real4<Real> vj = p.velocity_density[j];
-  const Vec3<Real> grad_w = kernel.gradient_factor(math::sqrt(r2)) * x_ij;
+  const Vec3<Real> grad_w = form.kernel.gradient_factor(math::sqrt(r2)) * x_ij;
   accumulate_velocity_gradient(sums.velocity_gradient, sums.density_rate, xj.w, vj.w,
                                Vec3<Real>{vi.x - vj.x, vi.y - vj.y, vi.z - vj.z}, grad_w);
 }
@@ -171,38 +179,44 @@ __device__ inline bool inside_support(const ParticleView<Real>& p, std::uint32_t
 /// New density, Drucker-Prager update and R of particle i from its sums; returns its plastic
 /// work (J). (The watchdog tests the new stress and density in pass B, which loads them anyway:
 /// here, at its register limit, any test costs this pass occupancy.)
-template <class Real>
+template <class Form, class Real>
 __device__ inline double finish_strain_rate(const ParticleView<Real>& p, std::uint32_t i, const StrainRateSums<Real>& sums,
-                                            const DruckerPragerMaterial<Real>& material, Real dt,
+                                            const typename Form::Model::template Parameters<Real>& material, Real dt,
                                             Real artificial_stress_epsilon) {
   const Real mass = p.position_mass[i].w;
   const Real rho = p.velocity_density[i].w;
   const Real rho_new = rho + dt * sums.density_rate;
   p.position_low_density_next[i].w = rho_new;
-  const StressUpdate<Real> u = drucker_prager_update(stress_of<Real>(p.stress_a[i], p.stress_b[i]),
-                                                     sums.velocity_gradient, dt, material);
-  const Sym3<Real> r = artificial_stress(u.stress, rho_new, artificial_stress_epsilon);
-  p.stress_a[i] = {u.stress.xx, u.stress.yy, u.stress.zz, u.stress.xy};
-  p.stress_b[i] = {u.stress.yz, u.stress.xz, r.xx, r.yy};
+  Sym3<Real> stress = stress_of<Real>(p.stress_a[i], p.stress_b[i]);
+  double plastic_work = 0;
+  if (Form::Boundary::updates_stress(side_of(p, i))) {
+    const StressUpdate<Real> u = Form::Model::update(stress, sums.velocity_gradient, dt, material);
+    stress = u.stress;
+    p.acceleration_strain[i].w += u.plastic_strain_increment;
+    plastic_work = static_cast<double>(mass / rho) * static_cast<double>(u.plastic_work_density);
+  }
+  const Sym3<Real> r = artificial_stress(stress, rho_new, artificial_stress_epsilon);
+  p.stress_a[i] = {stress.xx, stress.yy, stress.zz, stress.xy};
+  p.stress_b[i] = {stress.yz, stress.xz, r.xx, r.yy};
   p.stress_c[i] = {r.zz, r.xy, r.yz, r.xz};
-  p.acceleration_strain[i].w += u.plastic_strain_increment;
-  return static_cast<double>(mass / rho) * static_cast<double>(u.plastic_work_density);
+  return plastic_work;
 }
 
 /// Pass A, one thread per particle.
-template <class Real, class Kernel, int kBlock>
-__global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<Real> p, CellView cells, Kernel kernel,
-                                                                   DruckerPragerMaterial<Real> material, Real dt,
-                                                                   Real artificial_stress_epsilon, StepScalars* scalars) {
+template <class Real, class Form, int kBlock>
+__global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<Real> p, CellView cells, Form form,
+                                                                   typename Form::Model::template Parameters<Real> material,
+                                                                   Real dt, Real artificial_stress_epsilon,
+                                                                   StepScalars* scalars) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double plastic_work = 0;
   if (i < p.n && !tag_is_ghost(p.tag[i])) {
     const Real4<Real> xi = p.position_mass[i];
     const Real4<Real> vi = p.velocity_density[i];
-    const Real support2 = kernel.support_radius() * kernel.support_radius();
+    const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
     StrainRateSums<Real> sums;
-    for_each_candidate(cells, i, [&](std::uint32_t j) { add_strain_rate_pair(p, i, xi, vi, j, kernel, support2, sums); });
-    plastic_work = finish_strain_rate(p, i, sums, material, dt, artificial_stress_epsilon);
+    for_each_candidate(cells, i, [&](std::uint32_t j) { add_strain_rate_pair(p, i, xi, vi, j, form, support2, sums); });
+    plastic_work = finish_strain_rate<Form>(p, i, sums, material, dt, artificial_stress_epsilon);
   }
   block_add<kBlock>(plastic_work, &scalars->plastic_work);
 }
@@ -247,17 +261,16 @@ __device__ inline Real warp_sum(Real v) {
 
 /// Pass A, one warp per particle for the neighbour sums (for_each_neighbour_on_warp), then one
 /// particle per lane for the Drucker-Prager update (GpuEngineOptions::strain_rate_loop).
-template <class Real, class Kernel, int kBlock>
-__global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(ParticleView<Real> p, CellView cells,
-                                                                        Kernel kernel,
-                                                                        DruckerPragerMaterial<Real> material, Real dt,
-                                                                        Real artificial_stress_epsilon,
+template <class Real, class Form, int kBlock>
+__global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(ParticleView<Real> p, CellView cells, Form form,
+                                                                        typename Form::Model::template Parameters<Real> material,
+                                                                        Real dt, Real artificial_stress_epsilon,
                                                                         StepScalars* scalars) {
   const unsigned lane = threadIdx.x & 31u;
   const std::uint32_t warp_first = blockIdx.x * kBlock + (threadIdx.x & ~31u);
   __shared__ std::uint32_t queues[kBlock / 32][64];
   std::uint32_t* queue = queues[threadIdx.x >> 5];
-  const Real support2 = kernel.support_radius() * kernel.support_radius();
+  const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
   StrainRateSums<Real> mine;  // lane k: the sums of particle warp_first + k
   for (unsigned k = 0; k < 32; ++k) {
     const std::uint32_t i = warp_first + k;
@@ -268,7 +281,7 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
     StrainRateSums<Real> part;
     for_each_neighbour_on_warp(
         cells, i, queue, [&](std::uint32_t j) { return inside_support(p, i, xi, j, support2); },
-        [&](std::uint32_t j) { add_strain_rate_pair(p, i, xi, vi, j, kernel, support2, part); });
+        [&](std::uint32_t j) { add_strain_rate_pair(p, i, xi, vi, j, form, support2, part); });
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) part.velocity_gradient.m[r][c] = warp_sum(part.velocity_gradient.m[r][c]);
     part.density_rate = warp_sum(part.density_rate);
@@ -276,7 +289,8 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
   }
   const std::uint32_t i = warp_first + lane;
   double plastic_work = 0;
-  if (i < p.n && !tag_is_ghost(p.tag[i])) plastic_work = finish_strain_rate(p, i, mine, material, dt, artificial_stress_epsilon);
+  if (i < p.n && !tag_is_ghost(p.tag[i]))
+    plastic_work = finish_strain_rate<Form>(p, i, mine, material, dt, artificial_stress_epsilon);
   block_add<kBlock>(plastic_work, &scalars->plastic_work);
 }
 
@@ -286,14 +300,14 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
 
 template <class Real>
 __device__ inline MomentumPoint<Real> load_point(const ParticleView<Real>& p, std::uint32_t k, const Real4<Real>& x,
-                                                 Real constrained_modulus, bool& tensile) {
+                                                 Real sound_speed, bool& tensile) {
   const Real4<Real> v = p.velocity_density[k];
   const Real4<Real> a = p.stress_a[k], b = p.stress_b[k], c = p.stress_c[k];
   MomentumPoint<Real> m;
   m.position = {x.x, x.y, x.z};
   m.velocity = {v.x, v.y, v.z};
   m.density = v.w;
-  m.sound_speed = math::sqrt(constrained_modulus / v.w);
+  m.sound_speed = sound_speed;  // one c_s for every pair (SPEC 1; engine_core.hpp)
   m.stress = stress_of<Real>(a, b);
   m.artificial_stress = artificial_stress_of<Real>(b, c);
   tensile = b.z != Real(0) || b.w != Real(0) || c.x != Real(0) || c.y != Real(0) || c.z != Real(0) || c.w != Real(0);
@@ -312,14 +326,14 @@ struct MomentumTarget {
 };
 
 template <class Real>
-__device__ inline MomentumTarget<Real> load_target(const ParticleView<Real>& p, std::uint32_t i, Real constrained_modulus) {
+__device__ inline MomentumTarget<Real> load_target(const ParticleView<Real>& p, std::uint32_t i, Real sound_speed) {
   MomentumTarget<Real> t;
   t.index = i;
   const std::uint32_t tag = p.tag[i];
   t.kind = tag_kind(tag);
   t.body = tag_body(tag);
   t.position_mass = p.position_mass[i];
-  t.point = load_point(p, i, t.position_mass, constrained_modulus, t.tensile);
+  t.point = load_point(p, i, t.position_mass, sound_speed, t.tensile);
   return t;
 }
 
@@ -327,47 +341,46 @@ __device__ inline MomentumTarget<Real> load_target(const ParticleView<Real>& p, 
 template <class Real>
 struct MomentumSums {
   Vec3<Real> acceleration{};
-  Real viscous_power = 0, artificial_stress_power = 0;
+  Vec3<Real> viscous{}, artificial_stress{};  ///< the two terms' parts of it (pair_term_work.hpp)
 };
 
 /// True if j acts on target i in the momentum equation: inside the support, not i itself, and
-/// not excluded (internal forces of a rigid body cancel; wall-wall pairs move nothing).
-template <class Real>
+/// let in by the boundary treatment.
+template <class Form, class Real>
 __device__ inline bool acts_on(const ParticleView<Real>& p, const MomentumTarget<Real>& t, std::uint32_t j, Real support2) {
   const Real4<Real> xj = p.position_mass[j];
   const Real dx = t.position_mass.x - xj.x, dy = t.position_mass.y - xj.y, dz = t.position_mass.z - xj.z;
   const Real r2 = dx * dx + dy * dy + dz * dz;
   if (r2 >= support2 || j == t.index || r2 == Real(0)) return false;
-  if (t.kind == kSoil) return true;
-  const std::uint32_t tag_j = p.tag[j];
-  const std::uint8_t kind_j = tag_kind(tag_j);
-  if (t.kind == kBody && kind_j == kBody && tag_body(tag_j) == t.body) return false;
-  if (t.kind == kWall && kind_j == kWall) return false;
-  return true;
+  return Form::Boundary::in_momentum(PairSide{t.kind, t.body}, [&] { return side_of(p, j); });
 }
 
 /// Adds neighbour j's pair term (Eq. 16) to the sums of target i.
-template <class Real, class Kernel>
+template <class Real, class Form>
 __device__ inline void add_momentum_pair(const ParticleView<Real>& p, const MomentumTarget<Real>& t, std::uint32_t j,
-                                         const Kernel& kernel, const MomentumParameters<Real>& prm,
-                                         Real constrained_modulus, MomentumSums<Real>& sums) {
+                                         const Form& form, const MomentumParameters<Real>& prm, Real sound_speed,
+                                         MomentumSums<Real>& sums) {
+  using Boundary = typename Form::Boundary;
   const Real4<Real> xj = p.position_mass[j];
   const Vec3<Real> x_ij{t.position_mass.x - xj.x, t.position_mass.y - xj.y, t.position_mass.z - xj.z};
   const Real r = math::sqrt(norm2(x_ij));
   bool tensile_j = false;
-  const MomentumPoint<Real> pj = load_point(p, j, xj, constrained_modulus, tensile_j);
-  const Vec3<Real> grad_w = kernel.gradient_factor(r) * x_ij;
+  const MomentumPoint<Real> pj = load_point(p, j, xj, sound_speed, tensile_j);
+  const Vec3<Real> grad_w = form.kernel.gradient_factor(r) * x_ij;
   // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
-  const Real w = t.tensile || tensile_j ? kernel.value(r) : Real(0);
-  const MomentumPair<Real> pair = momentum_pair(t.point, pj, xj.w, w, grad_w, prm);
-  sums.acceleration += pair.acceleration;
-  sums.viscous_power += pair.viscous_power;
-  sums.artificial_stress_power += pair.artificial_stress_power;
+  const Real w = t.tensile || tensile_j ? form.kernel.value(r) : Real(0);
+  const PairSide side_i{t.kind, t.body};
+  const MomentumPair<Real> pair =
+      momentum_pair(t.point, Boundary::presented(side_i, t.point, pj, side_of(p, j)), xj.w, w, grad_w, prm);
+  sums.acceleration += pair.acceleration + Boundary::extra_acceleration(side_i, side_of(p, j), x_ij, r, xj.w);
+  sums.viscous += pair.viscous_acceleration;
+  sums.artificial_stress += pair.artificial_stress_acceleration;
 }
 
-/// What a particle's pass B contributes to the step's reductions.
+/// What a particle's pass B contributes to the step's reductions: P and Q of the two pair
+/// terms (pair_term_work.hpp), m a.
 struct MomentumShares {
-  double viscous = 0, artificial_stress = 0, fx = 0, fy = 0, fz = 0;
+  double viscous = 0, viscous_q = 0, artificial_stress = 0, artificial_stress_q = 0, fx = 0, fy = 0, fz = 0;
 };
 
 /// The watchdog's test of a target's stress and density (pass A's new values, loaded anyway).
@@ -389,8 +402,12 @@ __device__ inline MomentumShares finish_momentum(const ParticleView<Real>& p, co
   p.acceleration_strain[t.index] = {acc.x, acc.y, acc.z, eps_p};
   MomentumShares s;
   const double m = static_cast<double>(t.position_mass.w);
-  s.viscous = m * static_cast<double>(sums.viscous_power);
-  s.artificial_stress = m * static_cast<double>(sums.artificial_stress_power);
+  s.viscous = m * static_cast<double>(dot(t.point.velocity, sums.viscous));
+  s.artificial_stress = m * static_cast<double>(dot(t.point.velocity, sums.artificial_stress));
+  if (t.kind == kSoil) {
+    s.viscous_q = m * static_cast<double>(dot(acc, sums.viscous));
+    s.artificial_stress_q = m * static_cast<double>(dot(acc, sums.artificial_stress));
+  }
   s.fx = m * static_cast<double>(acc.x);
   s.fy = m * static_cast<double>(acc.y);
   s.fz = m * static_cast<double>(acc.z);
@@ -420,7 +437,9 @@ __device__ inline void reduce_momentum_shares(const MomentumShares& s, bool vali
                                               const Real4<Real>& position, bool walls, const BodyPose<Real>* poses,
                                               int body_count, StepScalars* scalars) {
   block_add<kBlock>(s.viscous, &scalars->viscous_power);
+  block_add<kBlock>(s.viscous_q, &scalars->viscous_along_acceleration);
   block_add<kBlock>(s.artificial_stress, &scalars->artificial_stress_power);
+  block_add<kBlock>(s.artificial_stress_q, &scalars->artificial_stress_along_acceleration);
   const unsigned lanes = 0xffffffffu;
   const bool is_wall = valid && kind == kWall && walls;
   if (__any_sync(lanes, is_wall)) {
@@ -453,9 +472,9 @@ __device__ inline void reduce_momentum_shares(const MomentumShares& s, bool vali
 }
 
 /// Pass B, one thread per particle.
-template <class Real, class Kernel, int kBlock>
-__global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, CellView cells, Kernel kernel,
-                                                          MomentumParameters<Real> prm, Real constrained_modulus,
+template <class Real, class Form, int kBlock>
+__global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, CellView cells, Form form,
+                                                          MomentumParameters<Real> prm, Real sound_speed,
                                                           Real gravity, Real half_dt, Real max_speed2, bool walls,
                                                           const BodyPose<Real>* poses, int body_count,
                                                           StepScalars* scalars) {
@@ -465,12 +484,12 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
   t.kind = kWall;
   const bool valid = i < p.n && !tag_is_ghost(p.tag[i]);  // a ghost's owner computes its a
   if (valid) {
-    t = load_target(p, i, constrained_modulus);
+    t = load_target(p, i, sound_speed);
     if (t.kind != kWall || walls) {
-      const Real support2 = kernel.support_radius() * kernel.support_radius();
+      const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
       MomentumSums<Real> sums;
       for_each_candidate(cells, i, [&](std::uint32_t j) {
-        if (acts_on(p, t, j, support2)) add_momentum_pair(p, t, j, kernel, prm, constrained_modulus, sums);
+        if (acts_on<Form>(p, t, j, support2)) add_momentum_pair(p, t, j, form, prm, sound_speed, sums);
       });
       shares = finish_momentum(p, t, sums, gravity, half_dt, max_speed2, scalars);
     } else {
@@ -484,9 +503,9 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
 
 /// Pass B, one warp per particle for the pair terms (for_each_neighbour_on_warp), then one
 /// particle per lane to finish (GpuEngineOptions::force_loop).
-template <class Real, class Kernel, int kBlock>
-__global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real> p, CellView cells, Kernel kernel,
-                                                               MomentumParameters<Real> prm, Real constrained_modulus,
+template <class Real, class Form, int kBlock>
+__global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real> p, CellView cells, Form form,
+                                                               MomentumParameters<Real> prm, Real sound_speed,
                                                                Real gravity, Real half_dt, Real max_speed2, bool walls,
                                                                const BodyPose<Real>* poses, int body_count,
                                                                StepScalars* scalars) {
@@ -494,22 +513,22 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
   const std::uint32_t warp_first = blockIdx.x * kBlock + (threadIdx.x & ~31u);
   __shared__ std::uint32_t queues[kBlock / 32][64];
   std::uint32_t* queue = queues[threadIdx.x >> 5];
-  const Real support2 = kernel.support_radius() * kernel.support_radius();
+  const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
   MomentumSums<Real> mine;  // lane k: the sums of particle warp_first + k
   for (unsigned k = 0; k < 32; ++k) {
     const std::uint32_t i = warp_first + k;
     if (i >= p.n) break;  // uniform over the warp
-    const MomentumTarget<Real> t = load_target(p, i, constrained_modulus);
+    const MomentumTarget<Real> t = load_target(p, i, sound_speed);
     if ((t.kind == kWall && !walls) || tag_is_ghost(p.tag[i])) continue;
     MomentumSums<Real> part;
     for_each_neighbour_on_warp(
-        cells, i, queue, [&](std::uint32_t j) { return acts_on(p, t, j, support2); },
-        [&](std::uint32_t j) { add_momentum_pair(p, t, j, kernel, prm, constrained_modulus, part); });
-    part.acceleration.x = warp_sum(part.acceleration.x);
-    part.acceleration.y = warp_sum(part.acceleration.y);
-    part.acceleration.z = warp_sum(part.acceleration.z);
-    part.viscous_power = warp_sum(part.viscous_power);
-    part.artificial_stress_power = warp_sum(part.artificial_stress_power);
+        cells, i, queue, [&](std::uint32_t j) { return acts_on<Form>(p, t, j, support2); },
+        [&](std::uint32_t j) { add_momentum_pair(p, t, j, form, prm, sound_speed, part); });
+    for (int c = 0; c < 3; ++c) {
+      part.acceleration[c] = warp_sum(part.acceleration[c]);
+      part.viscous[c] = warp_sum(part.viscous[c]);
+      part.artificial_stress[c] = warp_sum(part.artificial_stress[c]);
+    }
     if (lane == k) mine = part;
   }
   const std::uint32_t i = warp_first + lane;
@@ -518,7 +537,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
   t.kind = kWall;
   const bool valid = i < p.n && !tag_is_ghost(p.tag[i]);  // a ghost's owner computes its a
   if (valid) {
-    t = load_target(p, i, constrained_modulus);
+    t = load_target(p, i, sound_speed);
     if (t.kind != kWall || walls) {
       shares = finish_momentum(p, t, mine, gravity, half_dt, max_speed2, scalars);
     } else {
@@ -642,8 +661,9 @@ __global__ inline void map_indices_kernel(const std::uint32_t* where, const std:
 // ---------------------------------------------------------------------------------------
 // Diagnostics: energy and momentum sums in double.
 
-template <class Real, int kBlock>
-__global__ void __launch_bounds__(kBlock) energy_kernel(ParticleView<Real> p, DruckerPragerMaterial<Real> material,
+template <class Real, class Model, int kBlock>
+__global__ void __launch_bounds__(kBlock) energy_kernel(ParticleView<Real> p,
+                                                        typename Model::template Parameters<Real> material,
                                                         Real gravity, EnergySums* sums) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double ke = 0, pe = 0, el = 0, px = 0, py = 0, pz = 0;
@@ -651,7 +671,7 @@ __global__ void __launch_bounds__(kBlock) energy_kernel(ParticleView<Real> p, Dr
     const Sym3<Real> s = stress_of<Real>(p.stress_a[i], p.stress_b[i]);
     const Real4<Real> x = p.position_mass[i], v = p.velocity_density[i];
     const double m = static_cast<double>(x.w);
-    el = m / static_cast<double>(v.w) * static_cast<double>(elastic_energy_density(s, material));
+    el = m / static_cast<double>(v.w) * static_cast<double>(Model::elastic_energy(s, material));
     if (tag_kind(p.tag[i]) == kSoil) {
       const double vx = v.x, vy = v.y, vz = v.z;
       const double v2 = vx * vx + vy * vy + vz * vz;

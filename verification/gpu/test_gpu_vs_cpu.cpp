@@ -24,6 +24,7 @@
 #include "sph/reference/cpu_engine.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/watchdog.hpp"
+#include "sph/scene/scene_enums.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "sph/solver/gpu_engine.hpp"
 #include "test_scenes.hpp"
@@ -58,8 +59,8 @@ Fields fields_by_id(const sph::ParticleSet& p, const sph::ParticleSet& initial) 
   return f;
 }
 
-void compare_fields_after_first_steps(const sph::solver::GpuEngineOptions& options) {
-  const sph::Scene scene = comparison_scene();
+void compare_fields_after_first_steps(const sph::solver::GpuEngineOptions& options,
+                                      const sph::Scene& scene = comparison_scene()) {
   const sph::ParticleSet initial = sph::generate_particles(scene);
   ASSERT_GE(initial.size(), 50000u);
   sph::reference::CpuEngine cpu(scene, initial);
@@ -103,6 +104,21 @@ TEST(GpuVsCpu, EveryNeighbourLoopAgreesToo) {
       options.force_loop = b;
       options.cells_per_search_radius = 1;
       compare_fields_after_first_steps(options);
+    }
+}
+
+// Every formulation (formulation.hpp): each boundary treatment and constitutive model a scene can
+// name runs through both engines' loops and agrees. A new treatment is tested here without an
+// edit: the loops come from enum_values.
+TEST(GpuVsCpu, EveryBoundaryTreatmentAndConstitutiveModelAgreesToo) {
+  SPH_SKIP_WITHOUT_GPU();
+  for (sph::BoundaryTreatment b : sph::enum_values<sph::BoundaryTreatment>())
+    for (sph::ConstitutiveModel m : sph::enum_values<sph::ConstitutiveModel>()) {
+      SCOPED_TRACE(std::string("boundary_treatment ") + sph::to_string(b) + ", constitutive_model " + sph::to_string(m));
+      sph::Scene scene = comparison_scene();
+      scene.numerics.boundary_treatment = b;
+      scene.material.constitutive_model = m;
+      compare_fields_after_first_steps(sph::solver::GpuEngineOptions{}, scene);
     }
 }
 
@@ -173,6 +189,12 @@ TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
               peak_force[0], max_depth[1], max_depth[0]);
   EXPECT_TRUE(sph::test::relative_close(peak_force[1], peak_force[0], sph::test::kGpuHeadline)) << "peak axial force";
   EXPECT_TRUE(sph::test::relative_close(max_depth[1], max_depth[0], sph::test::kGpuHeadline)) << "max penetration";
+  // The energy accounting is EngineCore's in both (pair_term_work.hpp); the passes' sums are each engine's.
+  const double viscous_gpu = gpu->diagnostics().energy.viscous_dissipated;
+  const double viscous_cpu = cpu.diagnostics().energy.viscous_dissipated;
+  std::printf("viscous dissipation over the impact: gpu %.6g J, cpu %.6g J\n", viscous_gpu, viscous_cpu);
+  ASSERT_GT(viscous_cpu, 0.0);
+  EXPECT_TRUE(sph::test::relative_close(viscous_gpu, viscous_cpu, sph::test::kGpuPairTermWork)) << "viscous work";
 }
 
 TEST(GpuVsCpu, MomentumIsConservedOnTheGpu) {

@@ -199,6 +199,23 @@ constexpr double kGpuImpactDuration = 0.01;
 /// Issue 3: peak axial force and maximum penetration over a whole impact within 0.5 %.
 constexpr double kGpuHeadline = 5e-3;
 
+/// The pair terms' accumulated work over the GPU-against-CPU impact (viscous dissipation): a
+/// sum over every step of products of float pair terms that are each within the field bound,
+/// dominated like the peak force by the few hundred contact particles, but a difference of
+/// forces and velocities rather than a force alone; four times the headline bound, which still
+/// fails when a kick's share (half of each step's work) is lost.
+constexpr double kGpuPairTermWork = 4 * kGpuHeadline;
+
+/// The pair-term work rule (pair_term_work.hpp) against the kick-by-kick work of a drag force:
+/// the same products summed in another order, ~100 kicks of O(1) values: 1e-12 relative.
+constexpr double kKickWorkRoundOff = 1e-12;
+
+/// The viscous work of one step of 1e-9 s on a two-particle pair against the pair formula at
+/// c_s(rho0): the stress and density change over the step by O(dt) ~ 1e-9 relative and the
+/// closing kick's Q term by O(dt a / v) ~ 1e-6; 1e-5 leaves room and is far below the 11.8 %
+/// that c_s(rho) at rho = 0.8 rho0 would give.
+constexpr double kViscousSoundSpeed = 1e-5;
+
 }  // namespace sph::verification::tol
 
 // Names under which the engine and GPU tests (namespace sph::test) refer to the tolerances above.
@@ -215,4 +232,7 @@ using sph::verification::tol::kGpuHeadline;
 using sph::verification::tol::kGpuRestartHalfSteps;
 using sph::verification::tol::kGpuBodyPosition;
 using sph::verification::tol::kDrivenEnergyBalance;
+using sph::verification::tol::kGpuPairTermWork;
+using sph::verification::tol::kKickWorkRoundOff;
+using sph::verification::tol::kViscousSoundSpeed;
 }  // namespace sph::test

@@ -3,3 +3,5 @@ sph_add_test(test_io LABEL unit SOURCES test_run_directory.cpp test_timeseries_w
 # The tests read the HDF5 files back with the C API.
 target_include_directories(test_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(test_io PRIVATE ${HDF5_C_LIBRARIES})
+# The rules both engines share around their passes (sph/run/engine_core.hpp).
+sph_add_test(test_engine_core LABEL unit SOURCES test_engine_core.cpp LIBS sph_core)

@@ -101,6 +101,11 @@ StateRecord EngineState::common_record() const {
   r.set_vec3("wall_force_n", wall_force);
   r.set_vec3("wall_impulse_n_s", wall_impulse);
   r.set_vec3("gravity_impulse_n_s", gravity_impulse);
+  r.set_real("viscous_opening_power_w", pair_work.viscous_opening_power_w);
+  r.set_real("viscous_along_acceleration_w_s", pair_work.viscous_along_acceleration_w_s);
+  r.set_real("artificial_stress_opening_power_w", pair_work.artificial_stress_opening_power_w);
+  r.set_real("artificial_stress_along_acceleration_w_s", pair_work.artificial_stress_along_acceleration_w_s);
+  r.set_real("soil_mass_kg", soil_mass_kg);
   const std::size_t nb = bodies.size();
   r.set_integer("body_count", static_cast<std::int64_t>(nb));
   std::vector<double> position(3 * nb), velocity(3 * nb), angular(3 * nb), orientation(4 * nb), force(3 * nb),
@@ -151,6 +156,11 @@ EngineState EngineState::from_records(const StateRecord& r, StateRecord data) {
   s.wall_force = r.vec3("wall_force_n");
   s.wall_impulse = r.vec3("wall_impulse_n_s");
   s.gravity_impulse = r.vec3("gravity_impulse_n_s");
+  s.pair_work.viscous_opening_power_w = r.real("viscous_opening_power_w");
+  s.pair_work.viscous_along_acceleration_w_s = r.real("viscous_along_acceleration_w_s");
+  s.pair_work.artificial_stress_opening_power_w = r.real("artificial_stress_opening_power_w");
+  s.pair_work.artificial_stress_along_acceleration_w_s = r.real("artificial_stress_along_acceleration_w_s");
+  s.soil_mass_kg = r.real("soil_mass_kg");
   const auto nb = static_cast<std::size_t>(r.integer("body_count"));
   const auto position = r.array<double>("body_position_m", nb, 3);
   const auto velocity = r.array<double>("body_velocity_m_s", nb, 3);

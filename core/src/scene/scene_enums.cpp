@@ -22,6 +22,20 @@ const char* to_string(KernelKind v) {
   return "?";
 }
 
+const char* to_string(ConstitutiveModel v) {
+  switch (v) {
+    case ConstitutiveModel::drucker_prager: return DruckerPragerModel::name;
+  }
+  return "?";
+}
+
+const char* to_string(BoundaryTreatment v) {
+  switch (v) {
+    case BoundaryTreatment::constitutive_points: return ConstitutivePoints::name;
+  }
+  return "?";
+}
+
 const char* to_string(IntegratorKind v) {
   switch (v) {
     case IntegratorKind::kick_drift_kick: return "kick_drift_kick";
@@ -74,6 +88,16 @@ template <>
 const std::vector<KernelKind>& enum_values<KernelKind>() {
   static const std::vector<KernelKind> v{KernelKind::hyperbolic, KernelKind::cubic_spline,
                                          KernelKind::wendland_c2};
+  return v;
+}
+template <>
+const std::vector<ConstitutiveModel>& enum_values<ConstitutiveModel>() {
+  static const std::vector<ConstitutiveModel> v{ConstitutiveModel::drucker_prager};
+  return v;
+}
+template <>
+const std::vector<BoundaryTreatment>& enum_values<BoundaryTreatment>() {
+  static const std::vector<BoundaryTreatment> v{BoundaryTreatment::constitutive_points};
   return v;
 }
 template <>

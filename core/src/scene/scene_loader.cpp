@@ -314,7 +314,7 @@ void read_material(Reader& r, const YAML::Node& node, const std::string& path, M
           {r.num("density_kg_m3", m.density_kg_m3), r.num("youngs_modulus_pa", m.youngs_modulus_pa),
            r.num("poisson_ratio", m.poisson_ratio), r.num("friction_angle_deg", m.friction_angle_deg),
            r.num("cohesion_pa", m.cohesion_pa), r.num("dilatancy_angle_deg", m.dilatancy_angle_deg),
-           r.enum_field("dp_matching", m.dp_matching)});
+           r.enum_field("dp_matching", m.dp_matching), r.enum_field("constitutive_model", m.constitutive_model)});
 }
 
 void read_numerics(Reader& r, const YAML::Node& node, const std::string& path, NumericsParams& n) {
@@ -332,7 +332,8 @@ void read_numerics(Reader& r, const YAML::Node& node, const std::string& path, N
                      r.visit(v, k, {r.num("epsilon", n.artificial_stress_epsilon),
                                     r.num("exponent", n.artificial_stress_exponent)});
                    }),
-           r.num("gravity_m_s2", n.gravity_m_s2), r.enum_field("neighbour_search", n.neighbour_search)});
+           r.num("gravity_m_s2", n.gravity_m_s2), r.enum_field("neighbour_search", n.neighbour_search),
+           r.enum_field("boundary_treatment", n.boundary_treatment)});
 }
 
 void read_initial_state(Reader& r, const YAML::Node& node, const std::string& path, InitialStateParams& p) {

@@ -112,6 +112,7 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.num("cohesion_pa", m.cohesion_pa);
   w.num("dilatancy_angle_deg", m.dilatancy_angle_deg);
   w.text("dp_matching", to_string(m.dp_matching));
+  w.text("constitutive_model", to_string(m.constitutive_model));
   w.out << YAML::EndMap;
 
   w.key("numerics");
@@ -127,6 +128,7 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.pair("artificial_stress", "epsilon", n.artificial_stress_epsilon, "exponent", n.artificial_stress_exponent);
   w.num("gravity_m_s2", n.gravity_m_s2);
   w.text("neighbour_search", to_string(n.neighbour_search));
+  w.text("boundary_treatment", to_string(n.boundary_treatment));
   w.out << YAML::EndMap;
 
   w.key("initial_state");

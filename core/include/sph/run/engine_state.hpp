@@ -119,6 +119,13 @@ struct BodyState {
   double drive_work = 0;
 };
 
+/// What the energy accounting of the pair terms carries from one step to the next
+/// (pair_term_work.hpp): per term, the power at the start of the next opening kick and Q.
+struct PairWorkState {
+  double viscous_opening_power_w = 0, viscous_along_acceleration_w_s = 0;
+  double artificial_stress_opening_power_w = 0, artificial_stress_along_acceleration_w_s = 0;
+};
+
 struct EngineState {
   std::string engine;        ///< Engine::name() of the engine that saved it
   std::string precision;     ///< Engine::precision()
@@ -130,6 +137,8 @@ struct EngineState {
   std::vector<BodyState> bodies;
   EnergyBudget accumulated;  ///< the accumulated (dissipation and work) terms; stored energies are 0
   Vec3<double> wall_force, wall_impulse, gravity_impulse;
+  PairWorkState pair_work;
+  double soil_mass_kg = 0;   ///< over the whole run
   StateRecord data;          ///< the engine's own part (see the engine's save_state)
 
   /// The common part as a record (group "engine" of a checkpoint) and back; the engine part

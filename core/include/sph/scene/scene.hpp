@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/physics/formulation.hpp"
 #include "sph/physics/kernels.hpp"
 #include "sph/physics/material.hpp"
 #include "sph/physics/rigid_body.hpp"
@@ -21,6 +22,7 @@ struct MaterialParams {
   double cohesion_pa = 700.0;             ///< c >= 0
   double dilatancy_angle_deg = 0.0;       ///< psi in [0, phi]; SPEC default 0
   DpMatching dp_matching = DpMatching::triaxial_compression;  ///< paper Eqs. (12)-(14)
+  ConstitutiveModel constitutive_model = ConstitutiveModel::drucker_prager;  ///< physics/formulation.hpp
 };
 
 enum class IntegratorKind { kick_drift_kick };
@@ -39,6 +41,7 @@ struct NumericsParams {
   double artificial_stress_exponent = 2.25; ///< n of F_ij^n
   double gravity_m_s2 = 9.81;             ///< downward (-z)
   NeighbourSearch neighbour_search = NeighbourSearch::cell_list;
+  BoundaryTreatment boundary_treatment = BoundaryTreatment::constitutive_points;  ///< physics/formulation.hpp
 };
 
 /// Lateral earth-pressure coefficient of the geostatic initial state.
@@ -118,6 +121,8 @@ double resolved_runaway_speed(const Scene& scene);
 // Names of enumerations as written in scene files.
 const char* to_string(DpMatching);
 const char* to_string(KernelKind);
+const char* to_string(ConstitutiveModel);
+const char* to_string(BoundaryTreatment);
 const char* to_string(IntegratorKind);
 const char* to_string(NeighbourSearch);
 const char* to_string(K0Rule);

@@ -15,6 +15,8 @@ template <class E>
 const std::vector<E>& enum_values();
 template <> const std::vector<DpMatching>& enum_values<DpMatching>();
 template <> const std::vector<KernelKind>& enum_values<KernelKind>();
+template <> const std::vector<ConstitutiveModel>& enum_values<ConstitutiveModel>();
+template <> const std::vector<BoundaryTreatment>& enum_values<BoundaryTreatment>();
 template <> const std::vector<IntegratorKind>& enum_values<IntegratorKind>();
 template <> const std::vector<NeighbourSearch>& enum_values<NeighbourSearch>();
 template <> const std::vector<K0Rule>& enum_values<K0Rule>();

@@ -42,6 +42,8 @@ struct MomentumParameters {
 template <class T>
 struct MomentumPair {
   Vec3<T> acceleration;        ///< contribution to dv_i/dt
+  Vec3<T> viscous_acceleration;           ///< its artificial-viscosity part, -m_j Pi_ij gradW
+  Vec3<T> artificial_stress_acceleration; ///< its artificial-stress part, m_j F^n (R_i + R_j) gradW
   T viscous_power;             ///< v_i . a_visc = -m_j Pi_ij v_i . gradW
   T artificial_stress_power;   ///< v_i . a_as = m_j F^n v_i . (R_i + R_j) gradW
 };
@@ -64,6 +66,8 @@ SPH_HD MomentumPair<T> momentum_pair(const MomentumPoint<T>& pi, const MomentumP
                           fn * (pi.artificial_stress + pj.artificial_stress);
   MomentumPair<T> out;
   out.acceleration = m_j * mul(bracket, grad_w);
+  out.viscous_acceleration = (-m_j * viscosity) * grad_w;
+  out.artificial_stress_acceleration = (m_j * fn) * mul(pi.artificial_stress + pj.artificial_stress, grad_w);
   out.viscous_power = -m_j * viscosity * dot(pi.velocity, grad_w);
   out.artificial_stress_power =
       m_j * fn * dot(pi.velocity, mul(pi.artificial_stress + pj.artificial_stress, grad_w));

@@ -12,18 +12,15 @@
 #include <cstddef>
 
 #include "sph/run/engine_state.hpp"
+#include "sph/run/halo_stage.hpp"
 #include "sph/run/watchdog.hpp"
 
 namespace sph::reference {
 
 class CpuEngine;
 
-/// When the ghosts are refreshed: what the next pass reads of its neighbours
-/// (CpuEngine::for_each_halo_field lists the fields).
-enum class HaloStage {
-  velocity_gradient,  ///< before pass A: position, velocity, density
-  momentum,           ///< before pass B: position, velocity, density, stress, artificial stress, sound speed
-};
+/// CpuEngine::for_each_halo_field lists the fields of each stage.
+using sph::HaloStage;
 
 class CpuDomain {
  public:

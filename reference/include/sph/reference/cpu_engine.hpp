@@ -13,6 +13,9 @@
 //      and torque (Eqs. 27-28, 30-31)
 //   6. v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
 // dt = C h / (c_s + |v|max), also <= f sqrt(h / |a|max) (SPEC 1), from the state at step start.
+// The rules around the passes (dt, the bodies' kicks and drifts, impulses, energy accounting,
+// the common checkpoint part) are EngineCore's (sph/run/engine_core.hpp), shared with the GPU
+// engine; the pair rules are the run's Formulation's (sph/physics/formulation.hpp).
 //
 // Watchdog (sph/run/watchdog.hpp): pass A checks every particle's new stress and density, the
 // closing kick every soil particle's velocity (and the runaway bound) and position, step() the
@@ -33,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/physics/constitutive/drucker_prager_model.hpp"
 #include "sph/physics/material.hpp"
 #include "sph/physics/pair_terms.hpp"
 #include "sph/physics/rigid_body.hpp"
@@ -40,6 +44,7 @@
 #include "sph/reference/cpu_domain.hpp"
 #include "sph/reference/neighbour_list.hpp"
 #include "sph/run/engine.hpp"
+#include "sph/run/engine_core.hpp"
 #include "sph/scene/scene.hpp"
 
 namespace sph::reference {
@@ -80,14 +85,15 @@ class CpuEngine final : public Engine {
   void copy_particles(ParticleSet& out) override;
   void release_bodies() override;
   void hold_bodies() override;
-  void set_settling(bool on) override { settling_ = on; }
+  void set_settling(bool on) override { core_.set_settling(on); }
   /// The engine part (EngineState::data): every ParticleSet array in the current (sorted) order,
   /// a^n, the positions at the last neighbour-list build (which, with the order, determine the
-  /// list: restore_state rebuilds it from them without re-sorting, giving the same list), the
-  /// last pass B powers and the soil mass; the options that shape the list are checked on restore.
-  /// Not saved, because every step recomputes them before reading them: the artificial stress R,
-  /// the sound speeds and the new densities (pass A writes them for every particle before pass B
-  /// reads them) and the pass scratch records.
+  /// list: restore_state rebuilds it from them without re-sorting, giving the same list) and the
+  /// neighbour-list build count; the options that shape the list are checked on restore. The
+  /// common part (EngineCore::save) carries the bodies, clock, impulses and energy accounting.
+  /// Not saved, because every step recomputes them before reading them: the artificial stress R
+  /// and the new densities (pass A writes them for every particle before pass B reads them) and
+  /// the pass scratch records.
   ///
   /// With a domain (a decomposed run) each subdomain's part (its arrays, owned and ghosts, and
   /// owned_count) goes to CpuDomain::gather_state, which assembles one record for all of them;
@@ -96,8 +102,8 @@ class CpuEngine final : public Engine {
   void save_state(EngineState& out) override;
   void restore_state(const EngineState& state) override;
 
-  double time() const override { return time_; }
-  std::int64_t step_count() const override { return step_; }
+  double time() const override { return core_.time(); }
+  std::int64_t step_count() const override { return core_.step(); }
   /// All particles of the run: with a domain, those of every subdomain (ghosts not counted).
   std::size_t particle_count() const override { return options_.domain ? global_count_ : p_.size(); }
   std::string name() const override { return "cpu-reference"; }
@@ -108,7 +114,7 @@ class CpuEngine final : public Engine {
   static double bytes_per_particle(double smoothing_length_ratio, double skin_ratio = 0.3);
 
   const ParticleSet& particles() const { return p_; }   ///< owned particles, then ghosts
-  const std::vector<HostRigidBody>& bodies() const { return bodies_; }
+  const std::vector<HostRigidBody>& bodies() const { return core_.bodies(); }
   std::size_t neighbour_list_builds() const { return list_builds_; }
 
   // ---- Subdomain access, for a CpuDomain (cpu_domain.hpp) ----
@@ -120,14 +126,13 @@ class CpuEngine final : public Engine {
   /// are zero until the caller fills them).
   void resize_particles(std::size_t n, std::size_t owned);
   /// f(name, std::vector<T>&) for every per-particle array that carries state from one pass or
-  /// step to the next: the ParticleSet fields, a^n, the artificial stress R and the sound speed.
+  /// step to the next: the ParticleSet fields, a^n and the artificial stress R.
   /// A particle moved with all of them is the same particle on its new owner.
   template <class F>
   void for_each_particle_field(F&& f) {
     for_each_set_field(p_, f);
     f("ax", ax_); f("ay", ay_); f("az", az_);
     f("rxx", rxx_); f("ryy", ryy_); f("rzz", rzz_); f("rxy", rxy_); f("ryz", ryz_); f("rxz", rxz_);
-    f("sound_speed", sound_speed_);
   }
   /// The fields a ghost needs before `stage`: what that pass reads of a neighbour (its
   /// KinematicRecord or MomentumRecord) that changes within a step.
@@ -138,7 +143,6 @@ class CpuEngine final : public Engine {
     if (stage == HaloStage::momentum) {
       f("sxx", p_.sxx); f("syy", p_.syy); f("szz", p_.szz); f("sxy", p_.sxy); f("syz", p_.syz); f("sxz", p_.sxz);
       f("rxx", rxx_); f("ryy", ryy_); f("rzz", rzz_); f("rxy", rxy_); f("ryz", ryz_); f("rxz", rxz_);
-      f("sound_speed", sound_speed_);
     }
   }
   /// Every array of a ParticleSet with its checkpoint name.
@@ -152,7 +156,8 @@ class CpuEngine final : public Engine {
   }
 
  private:
-  void compute_time_step();
+  /// |v|^2 max over moving particles, |a|^2 max over soil, over the whole run (EngineCore::begin_step).
+  void particle_maxima(double& speed_max2, double& accel_max2);
   void drift(double dt);
   void update_body_particles();
   void ensure_neighbours();
@@ -178,26 +183,21 @@ class CpuEngine final : public Engine {
   Scene scene_;
   CpuEngineOptions options_;
   ParticleSet p_;
-  std::vector<HostRigidBody> bodies_;
-  DruckerPragerMaterial<double> material_;
+  EngineCore core_;
+  DruckerPragerModel::Parameters<double> material_;
   std::vector<double> ax_, ay_, az_;                  // a^n
   std::vector<double> rxx_, ryy_, rzz_, rxy_, ryz_, rxz_;  // artificial stress R
-  std::vector<double> sound_speed_, density_next_;
+  std::vector<double> density_next_;
   std::vector<double> x_built_, y_built_, z_built_;   // positions at the last list build
   std::vector<KinematicRecord> kinematic_records_;  // pass A scratch
   std::vector<MomentumRecord> momentum_records_;    // pass B scratch
   NeighbourList neighbours_;
   bool brute_force_ = false;
-  bool settling_ = false;
   std::size_t list_builds_ = 0;
-  double time_ = 0, dt_ = 0, h_ = 0, dp_ = 0, soil_mass_ = 0;
-  std::int64_t step_ = 0;
+  double h_ = 0, dp_ = 0;
   std::size_t owned_ = 0;        // particles integrated here (all of them without a domain)
   std::size_t global_count_ = 0; // with a domain: particles of all subdomains
-  EnergyBudget accumulated_;   // dissipation/work terms only
-  double viscous_power_total_ = 0, as_power_total_ = 0;  // from the last pass B
-  Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
-  double max_speed_ = 0;       // watchdog runaway bound (resolved_runaway_speed)
+  PairTermPowers viscous_powers_, artificial_stress_powers_;  // of the last pass B
   double unstable_ = 0;        // particles the watchdog flagged this step
   std::vector<double> block_partials_;  // scratch of ordered_block_sums
 };
