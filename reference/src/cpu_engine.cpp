@@ -95,11 +95,12 @@ void CpuEngine::resize_particles(std::size_t n, std::size_t owned) {
 }
 
 void CpuEngine::fail_unstable() {
-  if (!options_.domain) report_instability(p_, core_.bodies(), scene_, core_.step(), core_.time());
+  if (!options_.domain) core_.report_unstable(p_, scene_, nullptr);
   ParticleSet owned = p_;
   owned.resize(owned_);  // the ghosts are other subdomains' to report
-  throw SimulationUnstable(options_.domain->agree_on_instability(
-      find_instability(owned, core_.bodies(), scene_, core_.step(), core_.time())));
+  core_.report_unstable(owned, scene_, [this](const InstabilityReport& local) {
+    return options_.domain->agree_on_instability(local);
+  });
 }
 
 CpuEngine::~CpuEngine() = default;
@@ -331,11 +332,7 @@ StepDiagnostics CpuEngine::diagnostics() {
   return d;
 }
 
-std::vector<BodyDiagnostics> CpuEngine::body_diagnostics() {
-  std::vector<BodyDiagnostics> out;
-  for (const HostRigidBody& b : core_.bodies()) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
-  return out;
-}
+std::vector<BodyDiagnostics> CpuEngine::body_diagnostics() { return core_.body_diagnostics(); }
 
 void CpuEngine::copy_particles(ParticleSet& out) {
   out = p_;

@@ -408,9 +408,7 @@ void GpuEngineT<Real>::step(double time_limit) {
 
 template <class Real>
 std::vector<BodyDiagnostics> GpuEngineT<Real>::body_diagnostics() {
-  std::vector<BodyDiagnostics> out;
-  for (const HostRigidBody& b : core_.bodies()) out.push_back(diagnose(b, scene_.numerics.gravity_m_s2));
-  return out;
+  return core_.body_diagnostics();
 }
 
 template <class Real>

@@ -7,9 +7,10 @@ template <class Real>
 void GpuEngineT<Real>::report_unstable() {
   ParticleSet host;
   copy_particles(host);  // the owned particles only, when decomposed
-  if (!decomposed()) report_instability(host, core_.bodies(), scene_, core_.step(), core_.time());
-  throw SimulationUnstable(options_.domain->agree_on_instability(
-      find_instability(host, core_.bodies(), scene_, core_.step(), core_.time())));
+  if (!decomposed()) core_.report_unstable(host, scene_, nullptr);
+  core_.report_unstable(host, scene_, [this](const InstabilityReport& local) {
+    return options_.domain->agree_on_instability(local);
+  });
 }
 
 // The engine part of the state (EngineState::data), in the device's storage order and number

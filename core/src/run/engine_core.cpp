@@ -76,7 +76,19 @@ void EngineCore::set_loads(const double* body_sums, const Vec3<double>& wall_par
   wall_force_ = {-wall_particle_sum.x, -wall_particle_sum.y, -wall_particle_sum.z};
 }
 
+std::vector<BodyDiagnostics> EngineCore::body_diagnostics() const {
+  std::vector<BodyDiagnostics> out;
+  for (const HostRigidBody& b : bodies_) out.push_back(diagnose(b, gravity_));
+  return out;
+}
+
 bool EngineCore::bodies_are_sane() const { return sph::bodies_are_sane(bodies_, runaway_speed_); }
+
+void EngineCore::report_unstable(const ParticleSet& owned, const Scene& scene,
+                                 const std::function<InstabilityReport(const InstabilityReport&)>& agree) const {
+  if (!agree) report_instability(owned, bodies_, scene, step_, time_);
+  throw SimulationUnstable(agree(find_instability(owned, bodies_, scene, step_, time_)));
+}
 
 void EngineCore::open_kick(double half_dt) {
   // Dissipated / absorbed energy = minus the work the terms do on the particles.

@@ -10,12 +10,14 @@
 // a measured speed; `sound_speed` is the model's P-wave speed at the bed's density, the c_s of
 // both the CFL limit and the artificial viscosity (issue 15, item 7).
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "sph/bodies/host_rigid_body.hpp"
 #include "sph/run/engine.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/pair_term_work.hpp"
+#include "sph/run/watchdog.hpp"
 #include "sph/scene/scene.hpp"
 
 namespace sph {
@@ -61,7 +63,14 @@ class EngineCore {
   /// particles (the walls' action on the rest is minus that).
   void set_loads(const double* body_sums, const Vec3<double>& wall_particle_sum);
   Vec3<double> wall_force() const { return wall_force_; }
+  /// Every body's state and loads (Engine::body_diagnostics).
+  std::vector<BodyDiagnostics> body_diagnostics() const;
   bool bodies_are_sane() const;
+  /// The watchdog's report (watchdog.hpp) at the current step: names the first bad body, else the
+  /// lowest-id bad particle of `owned` (this engine's particles). A subdomain passes its domain's
+  /// agreement (`agree`: every subdomain's scan to the one report they all throw); alone, nullptr.
+  [[noreturn]] void report_unstable(const ParticleSet& owned, const Scene& scene,
+                                    const std::function<InstabilityReport(const InstabilityReport&)>& agree) const;
 
   // ---- Energy ----
   /// Soil mass over the whole run (the gravity impulse needs it).
