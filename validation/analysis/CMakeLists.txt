@@ -1,5 +1,7 @@
 # Crater and failure-surface analysis of run outputs (Python 3: numpy, h5py, matplotlib).
-# No build step: the package is validation/analysis/sph_analysis, the CLI analyze_run.py.
+# No build step: the package validation.analysis (this folder; the tools are one package whose
+# import root is the repository, pyproject.toml), the CLI analyze_run.py. Like every Python test
+# of the project, the tests run as modules from the repository root with PYTHONPATH set to it.
 # Tests (unittest) run with Debian's /usr/bin/python3 by default: the first python3 on PATH
 # may be a pyenv one without numpy, which is why find_package(Python3)'s pick is only the
 # fallback. Definitions and outputs: README.md here.
@@ -28,11 +30,12 @@ if(NOT _sph_analysis_ok)
 endif()
 message(STATUS "validation/analysis: tests use ${SPH_ANALYSIS_PYTHON}")
 
-set(_sph_analysis_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+set(_sph_analysis_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1"
+    "PYTHONPATH=${CMAKE_SOURCE_DIR}")
 foreach(module snapshots crater failure_surface blocks stress_slice plots cli)
   add_test(NAME analysis_${module}
-           COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v tests.test_${module}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+           COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.analysis.tests.test_${module}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(analysis_${module} PROPERTIES LABELS unit TIMEOUT 300
                        ENVIRONMENT "${_sph_analysis_env}")
 endforeach()
@@ -41,9 +44,9 @@ if(TARGET sph)
   # a real tiny run of the program (seconds), then the CLI on it; skipped (exit 77) when the
   # executable has not been built yet
   add_test(NAME analysis_end_to_end
-           COMMAND "${SPH_ANALYSIS_PYTHON}" -B ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_end_to_end.py
+           COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m validation.analysis.tests.test_end_to_end
                    --sph $<TARGET_FILE:sph> --source-dir ${CMAKE_SOURCE_DIR}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(analysis_end_to_end PROPERTIES LABELS unit TIMEOUT 600
                        SKIP_RETURN_CODE 77 ENVIRONMENT "${_sph_analysis_env}")
 endif()

@@ -21,6 +21,16 @@ unfinished (RUNNING) or incomplete (no summary.json, scene.resolved.yaml or snap
 message names the file; 1 when the analysis itself fails. Run with Debian's /usr/bin/python3
 (numpy, h5py, matplotlib). Definitions: validation/analysis/README.md.
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "validation.analysis.analyze_run"] + sys.argv[1:])
 
 import argparse
 import json
@@ -28,15 +38,10 @@ import math
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO_ROOT = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, HERE)
-sys.path.insert(1, os.path.join(REPO_ROOT, "verification", "python"))   # result_paths
-
 try:
     import numpy as np
-    import result_paths
-    from sph_analysis import report, snapshots
+    from validation.analysis import report, snapshots
+    from verification.common import REPO_ROOT, result_paths
 except ImportError as err:
     sys.exit(f"analyze_run.py: {err}: run with Debian's /usr/bin/python3 "
              "(python3-numpy, python3-h5py, python3-matplotlib)")
@@ -99,7 +104,7 @@ def main(argv=None):
             data["failure_surface"]["contours"] = []
         figures = {}
         if not args.no_plots:
-            from sph_analysis import plots
+            from validation.analysis import plots
             figures = plots.all_figures(analysis, out)
         data["figures"] = {k: os.path.basename(v) for k, v in figures.items()}
         # the run as result_paths writes it: relative to the repository root, or "." (itself)

@@ -23,18 +23,18 @@ if(NOT _sph_paraview_python_ok)
   return()
 endif()
 
-set(_sph_paraview_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+set(_sph_paraview_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1" "PYTHONPATH=${CMAKE_SOURCE_DIR}")
 add_test(NAME paraview_units
-         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v tests.test_units
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.paraview.tests.test_units
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(paraview_units PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "${_sph_paraview_env}")
 
 if(TARGET sph)
   add_test(NAME paraview_xdmf
-           COMMAND "${SPH_ANALYSIS_PYTHON}" -B ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_paraview.py
+           COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m validation.paraview.tests.test_paraview
                    --sph $<TARGET_FILE:sph> --source-dir ${CMAKE_SOURCE_DIR}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(paraview_xdmf PROPERTIES LABELS paraview TIMEOUT 900 SKIP_RETURN_CODE 77
                        ENVIRONMENT "${_sph_paraview_env}")
 endif()

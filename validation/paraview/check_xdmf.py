@@ -1,20 +1,31 @@
 #!/usr/bin/python3
 """Checks that ParaView reads a run's snapshots.xdmf as the HDF5 files hold it.
 
-Usage: /usr/bin/python3 validation/paraview/check_xdmf.py RUN_DIR [--reader NAME ...]
+Usage: /usr/bin/python3 -m validation.paraview.check_xdmf RUN_DIR [--reader NAME ...]
            [--json FILE] [-q]
+(from the repository root; validation/paraview/check_xdmf.py by its path does the same)
 
 Each of ParaView's XDMF readers (Xdmf3ReaderS, Xdmf3ReaderT, XDMFReader; one pvpython each,
 read_xdmf.py) opens RUN_DIR/snapshots.xdmf at its first and last time; the particle count,
 the point coordinates and every point array (shape as tuples x components, dtype, min, max,
 sum) are compared with the first and last snapshot files read with h5py and with summary.json's
-particle count (sph_paraview/xdmf_check.py says exactly what). pvpython is the one on PATH or
+particle count (xdmf_check.py says exactly what). pvpython is the one on PATH or
 $SPH_PVPYTHON; nothing is rendered, so no X server is needed.
 
 Exit status 0 when every reader read what the files hold; 1 when one did not (each problem
 printed); 2 for a run directory that cannot be checked or a bad argument; 3 when pvpython is
 not installed (the reason printed).
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "validation.paraview.check_xdmf"] + sys.argv[1:])
 
 import argparse
 import json
@@ -22,9 +33,7 @@ import os
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-from sph_paraview import launcher, xdmf_check, xdmf_readers  # noqa: E402
+from validation.paraview import launcher, xdmf_check, xdmf_readers
 
 MISMATCH, USAGE_ERROR, NO_PARAVIEW = 1, 2, 3
 

@@ -1,22 +1,33 @@
 #!/usr/bin/env pvpython
 """What ParaView's XDMF readers read from a run's snapshots.xdmf, as JSON (pvpython only).
 
-Usage: pvpython validation/paraview/read_xdmf.py XDMF --out JSON [--reader NAME ...]
+Usage: pvpython -m validation.paraview.read_xdmf XDMF --out JSON [--reader NAME ...]
            [--time first|last|all ...]
+(from the repository root, or pvpython validation/paraview/read_xdmf.py ... by its path)
 
-For every reader (default: each of sph_paraview.xdmf_readers.READERS this ParaView has) and
+For every reader (default: each of xdmf_readers.READERS this ParaView has) and
 chosen time (default the first and the last of the reader's time values), the reader's output
 with a decomposed run's blocks merged (MergeBlocks): the number of points and cells, the cell
 types, the points (dtype, per-axis min and max, sum), and for every point array its number of
 tuples and components, dtype, min, max and sum (numpy, float64), plus the point count of every
-leaf block. Nothing is compared here: sph_paraview/xdmf_check.py compares the JSON with the
+leaf block. Nothing is compared here: xdmf_check.py compares the JSON with the
 HDF5 files. No X server is needed (nothing is rendered).
 
 Exit status 0 when the JSON was written (a reader that raised is recorded with its error, one
 this ParaView lacks as unavailable), 2 for a bad argument. A damaged index can abort pvpython
 itself (the Xdmf3 readers throw through ParaView on a truncated file: SIGABRT, no JSON), which
-is why sph_paraview.xdmf_check runs one pvpython per reader.
+is why xdmf_check runs one pvpython per reader.
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "validation.paraview.read_xdmf"] + sys.argv[1:])
 
 import argparse
 import json
@@ -24,13 +35,11 @@ import os
 import sys
 import traceback
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import numpy as np
+from paraview import simple
+from vtkmodules.util.numpy_support import vtk_to_numpy
 
-import numpy as np  # noqa: E402
-from paraview import simple  # noqa: E402
-from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
-
-from sph_paraview import xdmf_readers  # noqa: E402
+from validation.paraview import xdmf_readers
 
 
 def summarise(values):

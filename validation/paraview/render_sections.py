@@ -1,8 +1,9 @@
 #!/usr/bin/env pvpython
 """Mid-plane sections of a run's snapshots, rendered by ParaView from its snapshots.xdmf.
 
-Usage (Debian's ParaView 5.11 renders only through an X server, hence xvfb-run):
-  xvfb-run -a pvpython validation/paraview/render_sections.py RUN_DIR [--out DIR]
+Usage (Debian's ParaView 5.11 renders only through an X server, hence xvfb-run), from the
+repository root (or by the file's path: validation/paraview/render_sections.py):
+  xvfb-run -a pvpython -m validation.paraview.render_sections RUN_DIR [--out DIR]
       [--snapshot N ...] [--field sigma_zz|plastic_strain ...] [--size W H]
       [--plane-y Y] [--body NAME] [--reader Xdmf3ReaderS|Xdmf3ReaderT|XDMFReader]
 
@@ -12,9 +13,9 @@ particles with y >= the vertical plane through the body axis (the scene's first 
 --body, or the bed centre without a body; --plane-y overrides), seen from -y; the soil
 (`kind` 0) coloured by sigma_zz (the 9th component of the row-major 3x3 stress, kPa, tension
 positive) or by the plastic strain, the walls light grey, the body particles grey and the body
-outlined (sph_paraview/body_outline.py, at each snapshot's time); a colour bar, the time, step
+outlined (body_outline.py, at each snapshot's time); a colour bar, the time, step
 and snapshot name. One colour range per field for all the chosen snapshots
-(sph_paraview/fields.py). DIR/renders.json lists the files with their snapshot,
+(fields.py). DIR/renders.json lists the files with their snapshot,
 step, time, field and body outline (loops, bounds), and the ranges.
 
 A decomposed run (sph-mpi: one file per rank and snapshot) renders the same way: its ranks'
@@ -24,17 +25,24 @@ Exit status 0 when every PNG was written; 2 for a run directory without snapshot
 readable scene.resolved.yaml, or a bad argument; 1 when ParaView failed. See
 validation/paraview/README.md.
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "validation.paraview.render_sections"] + sys.argv[1:])
 
 import argparse
 import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-import sph_paraview  # noqa: E402,F401  (puts validation/analysis on sys.path)
-from sph_analysis import snapshots as run_snapshots  # noqa: E402
-from sph_paraview import colour_range, fields, snapshot_times  # noqa: E402
+from validation.analysis import snapshots as run_snapshots
+from validation.paraview import colour_range, fields, snapshot_times
 
 USAGE_ERROR, RENDER_ERROR = 2, 1
 TIME_TOLERANCE = 1e-9   # relative, between the reader's time values and the index's
@@ -84,7 +92,7 @@ def reader_time(reader_times, snapshot):
 def render(args):
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
-    from sph_paraview import body_outline, section_pipeline, section_view, xdmf_readers
+    from validation.paraview import body_outline, section_pipeline, section_view, xdmf_readers
 
     run_dir = os.path.abspath(args.run_dir)
     xdmf = os.path.join(run_dir, "snapshots.xdmf")

@@ -1,5 +1,5 @@
 # validation/report: figures and one HTML report of a validation study (Python 3 with numpy,
-# h5py, matplotlib; make_report.py, the package sph_report; no build step). Tests under label
+# h5py, matplotlib; make_report.py, the package validation.report; no build step). Tests under label
 # unit with the interpreter validation/analysis chose (SPH_ANALYSIS_PYTHON):
 #   report_gaps   the report from synthetic run outputs with missing/failed runs (seconds)
 #   report_missing_inputs  the report from study/results.json alone, as committed: complete
@@ -17,24 +17,24 @@ if(NOT _sph_report_python_ok)
   return()
 endif()
 
-set(_sph_report_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+set(_sph_report_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1" "PYTHONPATH=${CMAKE_SOURCE_DIR}")
 add_test(NAME report_gaps
-         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v tests.test_report
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.report.tests.test_report
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(report_gaps PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "${_sph_report_env}")
 add_test(NAME report_missing_inputs
-         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v tests.test_missing_inputs
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.report.tests.test_missing_inputs
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(report_missing_inputs PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "${_sph_report_env}")
 
 if(TARGET sph AND TARGET sph_theory_cli)
   add_test(NAME report_smoke
-           COMMAND "${SPH_ANALYSIS_PYTHON}" -B ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_smoke.py
+           COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m validation.report.tests.test_smoke
                    --sph $<TARGET_FILE:sph> --sph-theory $<TARGET_FILE:sph_theory_cli>
                    --source-dir ${CMAKE_SOURCE_DIR}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(report_smoke PROPERTIES LABELS unit TIMEOUT 900 SKIP_RETURN_CODE 77
                        ENVIRONMENT "${_sph_report_env}")
 endif()

@@ -26,18 +26,25 @@ Exit status 0 when the report was written (gaps included); 2 for a bad study fil
 is not a study's results.json, or bad arguments; 1 when writing failed. See
 validation/report/README.md.
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "validation.report.make_report"] + sys.argv[1:])
 
 import argparse
 import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
 try:
-    import sph_report  # noqa: F401  (sets sys.path for sph_study, sph_analysis)
-    from sph_report import build
-    from sph_study import studyfile, tools as toolsmod
+    from validation.report import build
+    from validation.study import studyfile, tools as toolsmod
 except ImportError as err:
     sys.exit(f"make_report.py: {err}: run with Debian's /usr/bin/python3 (python3-numpy, "
              "python3-h5py, python3-matplotlib)")

@@ -22,15 +22,23 @@ Exit status: 0 when every selected case is complete (or --dry-run); 1 when a cas
 left incomplete; 2 for a bad study file or command line (the message names the file and key).
 Definitions and outputs: validation/study/README.md.
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "validation.study.run_study"] + sys.argv[1:])
 
 import argparse
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
 try:
-    from sph_study import pipeline, studyfile, tools as toolsmod
+    from validation.study import pipeline, studyfile, tools as toolsmod
 except ImportError as err:
     sys.exit(f"run_study.py: {err}: run with Debian's /usr/bin/python3 (python3-numpy, "
              "python3-h5py, python3-matplotlib)")

@@ -17,7 +17,8 @@ if(NOT _sph_committed_results_python_ok)
 endif()
 
 add_test(NAME committed_results_commands
-         COMMAND "${SPH_COMMITTED_RESULTS_PYTHON}" -B -m unittest -v test_documented_commands
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+         COMMAND "${SPH_COMMITTED_RESULTS_PYTHON}" -B -m unittest -v
+                 verification.committed_results.test_documented_commands
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(committed_results_commands PROPERTIES LABELS verification TIMEOUT 900
-                     ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+                     ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_SOURCE_DIR}")

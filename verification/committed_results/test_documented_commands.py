@@ -58,9 +58,7 @@ import sys
 import tempfile
 import unittest
 
-REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "verification", "python"))
-import result_paths  # noqa: E402
+from verification.common import REPO_ROOT as REPO, result_paths
 
 CONVERGENCE = os.path.join("verification", "convergence", "results", "convergence-paper-case2")
 FOOTPAD = os.path.join("validation", "results", "footpad-table3-coarse")

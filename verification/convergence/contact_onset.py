@@ -1,22 +1,30 @@
 #!/usr/bin/env python3
-"""Contact onset and energy at the maximum depth of complete runs (sph_convergence/contact.py
-says what each column is), as a Markdown table sorted by the smoothing length:
+"""Contact onset and energy at the maximum depth of complete runs (contact.py says what each
+column is), as a Markdown table sorted by the smoothing length:
 
-    /usr/bin/python3 verification/convergence/contact_onset.py RUN_DIR_OR_RUNS_DIR... [--body NAME]
+    /usr/bin/python3 -m verification.convergence.contact_onset RUN_DIR_OR_RUNS_DIR... [--body NAME]
+    /usr/bin/python3 verification/convergence/contact_onset.py ...    (the same, by its path)
 
 A directory without summary.json is searched one level down for run directories (so a study's
 `<output_root>/runs` can be given). Exit status 0, or 2 when no complete run was found or a run's
 outputs lack what the table needs (the message names the file).
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "verification.convergence.contact_onset"] + sys.argv[1:])
+
 import argparse
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(1, os.path.join(os.path.dirname(HERE), "python"))
-
-from sph_convergence import contact  # noqa: E402
+from verification.convergence import contact
 
 
 def run_dirs(paths):

@@ -4,7 +4,7 @@
     /usr/bin/python3 verification/convergence/recheck.py OUTPUT_ROOT [--pareto DIR ...]
 
 For every `OUTPUT_ROOT/analysis/<study>/results.json` (what `converge.py analyze` wrote), with
-nothing of `sph_convergence` imported (standard library only, its own formulas):
+nothing of the package verification.convergence imported (standard library only, its own formulas):
   - raw values: every run's and every ladder level's quantities are the run's own
     (`OUTPUT_ROOT/runs/<label>/summary.json`, bodies[0]);
   - refinements: the levels are raw values of the ladder's runs, sorted finest first; `h`, `f`

@@ -1,5 +1,5 @@
 # verification/stability: stability stress tests (issue 5, part 3) - a Python tool
-# (stability.py, the package sph_stability; numpy, h5py, PyYAML, matplotlib), no build step.
+# (stability.py, the package verification.stability; numpy, h5py, PyYAML, matplotlib), no build step.
 #   unit: the metrics (non-affine disorder, clumping, nearest neighbours, surface drift, kernel
 #         sums against SPEC.md's lattice values, the disorder bound's justification), the
 #         ladder + bisection, derived scenes and the loader probes (with the real `sph
@@ -22,14 +22,14 @@ if(NOT _sph_stability_python_ok)
   return()
 endif()
 
-set(_sph_stability_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+set(_sph_stability_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1" "PYTHONPATH=${CMAKE_SOURCE_DIR}")
 if(TARGET sph)
   list(APPEND _sph_stability_env "SPH_EXECUTABLE=$<TARGET_FILE:sph>")
 endif()
 foreach(module metrics search scenes pipeline)
   add_test(NAME stability_${module}
-           COMMAND "${SPH_STABILITY_PYTHON}" -B -m unittest -v tests.test_${module}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+           COMMAND "${SPH_STABILITY_PYTHON}" -B -m unittest -v verification.stability.tests.test_${module}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(stability_${module} PROPERTIES LABELS unit TIMEOUT 600
                        ENVIRONMENT "${_sph_stability_env}")
 endforeach()
@@ -41,13 +41,13 @@ if(TARGET sph)
   set(_sph_stability_args_cfl --scene data/scenes/stability/cfl-impact.yaml)
   foreach(study cfl bed impact tension)
     add_test(NAME stability_study_${study}
-             COMMAND "${SPH_STABILITY_PYTHON}" -B ${CMAKE_CURRENT_SOURCE_DIR}/stability.py
+             COMMAND "${SPH_STABILITY_PYTHON}" -B -m verification.stability.stability
                      ${study} ${_sph_stability_args_${study}} --sph $<TARGET_FILE:sph>
                      --skip-if-no-sph --fresh
                      --root ${CMAKE_SOURCE_DIR} --output-root ${_sph_stability_ci}
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(stability_study_${study} PROPERTIES LABELS stability TIMEOUT 3600
                          SKIP_RETURN_CODE 77
-                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+                         ENVIRONMENT "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_SOURCE_DIR}")
   endforeach()
 endif()

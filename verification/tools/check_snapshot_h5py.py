@@ -8,9 +8,21 @@ connectivity equal to 0..N-1, stress stored as N x 9 and symmetric (the file sto
 row-major 3x3 tensor xx xy xz yx yy yz zx zy zz). It also reports the run's state marker
 (RUNNING / FAILED / finished) and whether snapshots.xdmf lists the same files.
 
-Usage:  check_snapshot_h5py.py RUN_DIR [--last]
+Usage:  python3 -m verification.tools.check_snapshot_h5py RUN_DIR [--last]   (repository root)
+        verification/tools/check_snapshot_h5py.py RUN_DIR [--last]         (the same, by path)
 Exit status: 0 if every check passed, 1 otherwise, 2 for bad usage.
 """
+if __name__ == "__main__" and not __package__:
+    # Run by its path: run as the module named below, with the repository root (the import
+    # root of the tools, pyproject.toml) on PYTHONPATH: same interpreter, options and process.
+    import os
+    import sys
+    _root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    _path = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = _root + (os.pathsep + _path if _path else "")
+    _python = sys.orig_argv[:len(sys.orig_argv) - len(sys.argv)]
+    os.execvp(_python[0], _python + ["-m", "verification.tools.check_snapshot_h5py"] + sys.argv[1:])
+
 import argparse
 import os
 import re
@@ -23,20 +35,24 @@ try:
 except ImportError as err:  # h5py/numpy come from Debian (python3-h5py), not PyPI
     sys.exit(f"{err}: run with Debian's /usr/bin/python3 (apt install python3-h5py)")
 
+from verification.common import run_markers  # noqa: E402
+
 KIND_NAMES = {0: "soil", 1: "wall", 2: "body"}
 REQUIRED = ("position", "kind", "particle_id", "connectivity")
 SNAPSHOT_RE = re.compile(r"^snapshot_(\d{6,})\.h5$")
 
 
 def run_state(run_dir):
-    if os.path.exists(os.path.join(run_dir, "FAILED")):
-        with open(os.path.join(run_dir, "FAILED"), encoding="utf-8") as f:
-            return "FAILED: " + f.read().strip().replace("\n", " | ")
-    if os.path.exists(os.path.join(run_dir, "RUNNING")):
-        return "RUNNING (or crashed: check the pid in RUNNING)"
-    if os.path.exists(os.path.join(run_dir, "summary.json")):
-        return "finished (summary.json present)"
-    return "unknown (no RUNNING, FAILED or summary.json)"
+    m = run_markers
+    if m.present(run_dir, m.FAILED):
+        return f"{m.FAILED}: " + (m.text(run_dir, m.FAILED) or "").strip().replace("\n", " | ")
+    if m.present(run_dir, m.RUNNING):
+        return f"{m.RUNNING} (or crashed: check the pid in {m.RUNNING})"
+    if m.present(run_dir, m.INTERRUPTED):
+        return f"{m.INTERRUPTED} (resumable: sph run --restart)"
+    if m.present(run_dir, m.SUMMARY):
+        return f"finished ({m.SUMMARY} present)"
+    return f"unknown (no {m.RUNNING}, {m.FAILED}, {m.INTERRUPTED} or {m.SUMMARY})"
 
 
 def xdmf_files(run_dir):

@@ -11,14 +11,12 @@ snapshots.xdmf.
 
 import json
 import os
-import sys
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
 
-import h5py  # noqa: E402
+import h5py
 
 RHO0 = 1202.0
 G = 9.81

@@ -1,15 +1,12 @@
 """blocks.py and components.py: detached clusters with known counts and sizes; the pair search
 and both union-find backends against brute force."""
 
-import os
-import sys
 import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import synthetic as sy  # noqa: E402
-from sph_analysis import blocks, components, crater  # noqa: E402
+from . import synthetic as sy
+from validation.analysis import blocks, components, crater
 
 DP = 0.004
 BED = (0.12, 0.12, 0.032)

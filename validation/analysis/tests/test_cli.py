@@ -21,9 +21,8 @@ import unittest
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import synthetic as sy  # noqa: E402
-from sph_analysis import failure_surface as fs  # noqa: E402
+from . import synthetic as sy
+from validation.analysis import failure_surface as fs
 
 CLI = os.path.join(os.path.dirname(HERE), "analyze_run.py")
 DP = 0.004
@@ -213,7 +212,7 @@ class AxisChoice(unittest.TestCase):
         sy.write_run(os.path.join(tmp, "run"), DP, (0.16, 0.16, 0.04),
                      [dict(position=pts, kind=np.zeros(len(pts)), step=3)], body_xy=(0.08, 0.08),
                      lowest_z=0.035, motion=motion, contact_xy=(0.083, 0.078))
-        from sph_analysis import report, snapshots
+        from validation.analysis import report, snapshots
         return report.analyze_snapshot(snapshots.open_run(os.path.join(tmp, "run")))
 
     def test_vertical_uses_the_scene_position(self):

@@ -12,15 +12,12 @@ S at the column rounded to the nearest lattice level: error at most dp/2. Hence:
 With positions jittered by +-0.15 dp the depth tolerance grows by 0.15 dp.
 """
 
-import os
-import sys
 import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import synthetic as sy  # noqa: E402
-from sph_analysis import crater  # noqa: E402
+from . import synthetic as sy
+from validation.analysis import crater
 
 DP = 0.004
 BED = (0.32, 0.32, 0.06)

@@ -15,16 +15,13 @@ its top row (failure_surface.py, definition 5), so an urn's expected opening is 
 1.25 dp below the surface (the top grid row is dp/4 down).
 """
 
-import os
-import sys
 import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import synthetic as sy  # noqa: E402
-from sph_analysis import failure_surface as fs  # noqa: E402
-from sph_analysis import midplane  # noqa: E402
+from . import synthetic as sy
+from validation.analysis import failure_surface as fs
+from validation.analysis import midplane
 
 DP = 0.004
 H = DP

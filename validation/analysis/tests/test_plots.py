@@ -3,18 +3,16 @@ PNG."""
 
 import os
 import shutil
-import sys
 import tempfile
 import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import synthetic as sy  # noqa: E402
-from sph_analysis import blocks, crater, failure_surface, midplane, plots, stress_slice  # noqa
+from . import synthetic as sy
+from validation.analysis import blocks, crater, failure_surface, midplane, plots, stress_slice  # noqa
 
-import matplotlib.figure  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.figure
+import matplotlib.pyplot as plt
 
 DP = 0.004
 BED = (0.16, 0.16, 0.06)

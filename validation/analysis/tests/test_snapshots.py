@@ -1,20 +1,19 @@
-"""snapshots.py and yaml_subset.py: a run directory written in the exact format of
+"""snapshots.py and verification.common.yaml_io: a run directory written in the exact format of
 docs/OUTPUTS.md (tests/synthetic.py) read back; failed, running and incomplete runs refused
 with the offending file named."""
 
 import os
 import shutil
-import sys
 import tempfile
 import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import synthetic as sy  # noqa: E402
-from sph_analysis import snapshots, yaml_subset  # noqa: E402
+from . import synthetic as sy
+from validation.analysis import snapshots
+from verification.common import yaml_io
 
-import h5py  # noqa: E402
+import h5py
 
 DP = 0.008
 BED = (0.16, 0.16, 0.08)
@@ -127,7 +126,7 @@ class YamlLoading(unittest.TestCase):
                                                               motion="vertical"))
 
     def test_resolved_scene_values(self):
-        d = yaml_subset.load(self.TEXT)
+        d = yaml_io.loads(self.TEXT)
         self.assertEqual(d["numerics"]["particle_spacing_m"], 0.002)
         self.assertEqual(d["domain"]["bed_size_m"], [0.6, 0.6, 0.35])
         self.assertEqual(d["domain"]["wall_layers"], "auto")  # the comment is dropped
@@ -139,7 +138,7 @@ class YamlLoading(unittest.TestCase):
 
     def test_syntax_error_is_a_value_error(self):
         with self.assertRaises(ValueError):
-            yaml_subset.load("a: [1, 2\n")
+            yaml_io.loads("a: [1, 2\n")
 
 
 class Refused(RunFixture):

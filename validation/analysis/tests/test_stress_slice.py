@@ -1,15 +1,12 @@
 """stress_slice.py measures on known tensors, and midplane.py's interpolation of a geostatic
 stress field (SPEC.md section 4: sigma_v = rho0 g d) on a lattice."""
 
-import os
-import sys
 import unittest
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import synthetic as sy  # noqa: E402
-from sph_analysis import midplane, stress_slice  # noqa: E402
+from . import synthetic as sy
+from validation.analysis import midplane, stress_slice
 
 DP = 0.004
 ZS = 0.08

@@ -1,8 +1,8 @@
 """ParaView, the real client (issue 15, item 8): a tiny run of the real sph, then ParaView.
 
-    test_paraview.py --sph PATH [--source-dir DIR] [--keep DIR]
+    python3 -m validation.paraview.tests.test_paraview --sph PATH [--source-dir DIR] [--keep DIR]
 
-(ctest `paraview_xdmf`, label paraview, passes $<TARGET_FILE:sph>.) Exit status 77 (ctest's
+(from the repository root; ctest `paraview_xdmf`, label paraview, passes $<TARGET_FILE:sph>.) Exit status 77 (ctest's
 SKIP_RETURN_CODE), with the reason, when pvpython (or xvfb-run for the renders) or the sph
 executable is missing; with SPH_REQUIRE_PARAVIEW=1 a missing pvpython fails instead.
 
@@ -33,18 +33,15 @@ import tempfile
 import time
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-PARAVIEW_DIR = os.path.dirname(HERE)
-sys.path.insert(0, PARAVIEW_DIR)
+import h5py
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from sph_paraview import launcher, xdmf_check  # noqa: E402
-
-import h5py  # noqa: E402
+from validation.paraview import launcher, xdmf_check
+from verification.common import REPO_ROOT
 
 SPH = None
-SOURCE_DIR = os.path.abspath(os.path.join(PARAVIEW_DIR, "..", ".."))
+SOURCE_DIR = REPO_ROOT
+RENDER = "validation.paraview.render_sections"
 KEEP = None
 SKIP = 77
 SNAPSHOT_EVERY = 40
@@ -192,8 +189,7 @@ class ParaViewReadsTheRun(unittest.TestCase):
             self.skipTest(str(err))
         out = os.path.join(self.tmp, "renders")
         t0 = time.time()
-        proc = pv.run(os.path.join(PARAVIEW_DIR, "render_sections.py"),
-                      [self.run_dir, "--out", out, "--size", *map(str, RENDER_SIZE)])
+        proc = pv.run(RENDER, [self.run_dir, "--out", out, "--size", *map(str, RENDER_SIZE)])
         print(f"paraview: render_sections.py {time.time() - t0:.1f} s", file=sys.stderr)
         self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
         with open(os.path.join(out, "renders.json")) as f:
@@ -232,7 +228,7 @@ class ParaViewReadsTheRun(unittest.TestCase):
             self.skipTest(str(err))
         d = self.damaged_copy("no-index")
         os.remove(os.path.join(d, "snapshots.xdmf"))
-        proc = pv.run(os.path.join(PARAVIEW_DIR, "render_sections.py"), [d])
+        proc = pv.run(RENDER, [d])
         self.assertEqual(proc.returncode, 2, proc.stdout + proc.stderr)
         self.assertIn(os.path.join(d, "snapshots.xdmf") + ": no such file", proc.stderr)
 

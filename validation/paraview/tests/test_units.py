@@ -15,19 +15,15 @@ import copy
 import json
 import os
 import stat
-import sys
 import tempfile
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))
+import h5py
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from sph_paraview import body_outline, colour_range, fields, launcher  # noqa: E402
-from sph_paraview import snapshot_times, xdmf_check  # noqa: E402
-
-import h5py  # noqa: E402
+from validation.paraview import body_outline, colour_range, fields, launcher
+from validation.paraview import snapshot_times, xdmf_check
+from verification.common import REPO_ROOT
 
 
 def write_snapshot(path, step, time_s, n, offset=0, rng=None):
@@ -105,7 +101,8 @@ class Launcher(unittest.TestCase):
         pv = self.exe("my-pvpython")
         found = launcher.find_launcher(display=False, environ={"PATH": "", "SPH_PVPYTHON": pv})
         self.assertEqual(found.pvpython, pv)
-        self.assertEqual(found.command("s.py", ["a"])[:1], [pv])
+        self.assertEqual(found.command("validation.paraview.m", ["a"]),
+                         [pv, "-m", "validation.paraview.m", "a"])
         with self.assertRaises(launcher.ParaViewMissing):
             launcher.find_launcher(environ={"SPH_PVPYTHON": os.path.join(self.d, "none")})
 
@@ -115,11 +112,15 @@ class Launcher(unittest.TestCase):
             launcher.find_launcher(display=True, environ={"PATH": self.d})
         self.assertIn("xvfb-run not found", str(cm.exception))
         self.assertEqual(launcher.find_launcher(display=True, environ={
-            "PATH": self.d, "DISPLAY": ":5"}).command("s.py")[0], pv)
+            "PATH": self.d, "DISPLAY": ":5"}).command("m")[0], pv)
         xvfb = self.exe("xvfb-run")
-        line = launcher.find_launcher(display=True, environ={"PATH": self.d}).command("s.py")
+        line = launcher.find_launcher(display=True, environ={"PATH": self.d}).command("m")
         self.assertEqual(line[:2], [xvfb, "-a"])
-        self.assertEqual(line[-2:], [pv, os.path.abspath("s.py")])
+        self.assertEqual(line[-3:], [pv, "-m", "m"])
+
+    def test_children_find_the_package(self):
+        env = launcher.modules.environ_with_root({"PYTHONPATH": "/x"})
+        self.assertEqual(env["PYTHONPATH"].split(os.pathsep), [REPO_ROOT, "/x"])
 
 
 class ColourRange(unittest.TestCase):

@@ -14,7 +14,7 @@ import sys
 import tempfile
 import unittest
 
-from tests import _paths
+from . import _paths
 
 synthetic = _paths.synthetic
 TIME_SERIES_FIGURES = ("histories_by_velocity", "histories_by_mass", "energy_balance",

@@ -14,7 +14,7 @@ import tempfile
 import textwrap
 import unittest
 
-from tests import _paths
+from . import _paths
 
 synthetic = _paths.synthetic
 

@@ -1,7 +1,8 @@
 """CI smoke test: the smoke study (data/studies/smoke.yaml: tiny runs on the CPU engine) end to end
 through the real programs, then the report.
 
-    test_smoke.py --sph PATH --sph-theory PATH [--source-dir DIR] [--keep DIR]
+    python3 -m validation.report.tests.test_smoke --sph PATH --sph-theory PATH
+        [--source-dir DIR] [--keep DIR]     (from the repository root)
 
 (ctest passes $<TARGET_FILE:sph> and $<TARGET_FILE:sph_theory_cli>.) Exit status 77 (ctest's
 SKIP_RETURN_CODE) when an executable is missing.
@@ -29,11 +30,11 @@ import tempfile
 import time
 import unittest
 
+from verification.common import REPO_ROOT, result_paths
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPORT_DIR = os.path.dirname(HERE)
-SOURCE_DIR = os.path.abspath(os.path.join(REPORT_DIR, "..", ".."))
-sys.path.insert(0, os.path.join(SOURCE_DIR, "verification", "python"))
-import result_paths  # noqa: E402
+SOURCE_DIR = REPO_ROOT
 SPH = os.environ.get("SPH_EXECUTABLE")
 SPH_THEORY = os.environ.get("SPH_THEORY_EXECUTABLE")
 KEEP = None

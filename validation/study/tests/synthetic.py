@@ -14,6 +14,8 @@ import os
 
 import numpy as np
 
+from verification.common import run_markers as markers
+
 
 class Oscillator:
     def __init__(self, m=1.5, k=2.0e5, c=300.0, v0=3.0, g=9.81):
@@ -143,10 +145,10 @@ def write_run(run_dir, scene_text, summary_doc=None, ts_text=None, failed=None, 
         with open(os.path.join(run_dir, name), "w") as f:
             f.write(ts_text)
     if failed:
-        with open(os.path.join(run_dir, "FAILED"), "w") as f:
+        with open(markers.path(run_dir, markers.FAILED), "w") as f:
             f.write(failed + "\n")
     if running:
-        open(os.path.join(run_dir, "RUNNING"), "w").close()
+        open(markers.path(run_dir, markers.RUNNING), "w").close()
     if summary_doc is not None:
         with open(os.path.join(run_dir, "summary.json"), "w") as f:
             json.dump(summary_doc, f)

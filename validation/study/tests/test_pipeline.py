@@ -13,11 +13,11 @@ import unittest
 
 import numpy as np
 
-from tests import _paths
-from tests import synthetic
-from tests.test_sinkage import plate_ts, K, N, B
-from sph_study import pipeline, studyfile, tools
-import result_paths   # on sys.path once sph_study is imported
+from . import _paths
+from . import synthetic
+from .test_sinkage import plate_ts, K, N, B
+from validation.study import pipeline, studyfile, tools
+from verification.common import result_paths
 
 
 def make_study(d):
@@ -168,13 +168,13 @@ class TheoryArguments(unittest.TestCase):
     sqrt(v0^2 + 2 g gap); the curve option overrides the scene's mass."""
 
     def case(self, rel, role):
-        from sph_study import scenes
+        from validation.study import scenes
         path = os.path.join(_paths.REPO_ROOT, rel)
         return studyfile.Case(name="x", scene_path=path, scene_ref=rel, role=role,
                               scene=scenes.load_scene(path), run_dir="/nonexistent")
 
     def test_paper_case2_and_hemisphere(self):
-        from sph_study import theory
+        from validation.study import theory
         apollo = os.path.join(_paths.REPO_ROOT, "data", "theory", "bekker-lunar-apollo.yaml")
         c2 = self.case("data/scenes/paper/footpad-case2-v4-m1.5.yaml", "impact")
         r = theory.impact(_paths.SPH_THEORY, c2, apollo)

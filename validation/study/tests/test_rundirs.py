@@ -11,9 +11,11 @@ import tempfile
 import textwrap
 import unittest
 
-from tests import _paths  # noqa: F401
-from tests import synthetic
-from sph_study import pipeline, rundirs, studyfile, tools
+from validation.study import pipeline, rundirs, studyfile, tools
+from verification.common import yaml_io
+
+from . import _paths  # noqa: F401
+from . import synthetic
 
 
 class Status(unittest.TestCase):
@@ -57,12 +59,12 @@ class Status(unittest.TestCase):
         self.assertIn("'s1'", st.reason)
 
     def test_stale_by_content(self):
-        from sph_study import scenes
+        from validation.study import scenes
         p = self.run_dir("ok", summary_doc=synthetic.summary("s1"))
-        same = scenes.parse_scene(__import__("sph_analysis").yaml_subset.load(
+        same = scenes.parse_scene(yaml_io.loads(
             synthetic.scene_yaml("s1")), "study-scene.yaml")
         self.assertTrue(rundirs.run_status(p, "s1", same).complete)
-        other = scenes.parse_scene(__import__("sph_analysis").yaml_subset.load(
+        other = scenes.parse_scene(yaml_io.loads(
             synthetic.scene_yaml("s1", mass=3.0, end=0.05)), "study-scene.yaml")
         st = rundirs.run_status(p, "s1", other)
         self.assertEqual(st.state, rundirs.STALE)

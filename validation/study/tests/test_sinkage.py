@@ -16,10 +16,10 @@ import unittest
 
 import numpy as np
 
-from tests import _paths
-from tests import synthetic
-from sph_study import sinkage, theory
-from sph_study import timeseries as T
+from . import _paths
+from . import synthetic
+from validation.study import sinkage, theory
+from validation.study import timeseries as T
 
 B = 0.0415
 K, N = 3.0e6, 0.8

@@ -20,10 +20,9 @@ import unittest
 
 import numpy as np
 
-from tests import _paths  # noqa: F401
-from tests import synthetic
-from sph_study import stages
-from sph_study import timeseries as T
+from . import synthetic
+from validation.study import stages
+from validation.study import timeseries as T
 
 
 def oscillator_ts(osc, gap=0.002, dt=1e-5, t_end=0.03):

@@ -9,9 +9,9 @@ import tempfile
 import textwrap
 import unittest
 
-from tests import _paths
-from tests import synthetic
-from sph_study import studyfile
+from . import _paths
+from . import synthetic
+from validation.study import studyfile
 
 GOOD = """\
 name: t-study

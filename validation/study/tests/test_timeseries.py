@@ -7,9 +7,8 @@ import unittest
 
 import numpy as np
 
-from tests import _paths  # noqa: F401
-from tests import synthetic
-from sph_study import timeseries as T
+from . import synthetic
+from validation.study import timeseries as T
 
 REAL_HEAD = """# time_s [s]: impact time (0 at release of the bodies; negative during settling)
 # footpad_axial_force_n [N]: footpad: vertical force of the soil on the body, Eqs. (30)-(31)

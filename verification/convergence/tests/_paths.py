@@ -1,15 +1,8 @@
-"""Puts verification/convergence and verification/python on sys.path and names the repository
-root."""
+"""Where the convergence tests find the tool's folder and the repository root."""
 import os
-import sys
+
+from verification.common import REPO_ROOT  # noqa: F401  (used as _paths.REPO_ROOT)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PACKAGE_DIR = os.path.dirname(HERE)
-REPO_ROOT = os.path.dirname(os.path.dirname(PACKAGE_DIR))
-# verification/python: sph_runs, the running of sph that this tool shares with
-# verification/stability
-SHARED_PYTHON_DIR = os.path.join(os.path.dirname(PACKAGE_DIR), "python")
-for d in (SHARED_PYTHON_DIR, PACKAGE_DIR):
-    if d not in sys.path:
-        sys.path.insert(0, d)
+PACKAGE_DIR = os.path.dirname(HERE)          # verification/convergence
 os.environ.setdefault("MPLBACKEND", "Agg")

@@ -20,18 +20,20 @@ import os
 import stat
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from sph_convergence import yamlio  # noqa: E402
+from verification.common import REPO_ROOT, yaml_io
+from verification.common import run_markers as markers
 
 KERNEL = {"hyperbolic": 1.0, "cubic_spline": 1.02, "wendland_c2": 0.98}
 
 
 def write_executable(directory):
     """An executable `sph` in `directory` that runs this stand-in with this interpreter (what a
-    test passes as --sph); its path."""
+    test passes as --sph), as the module verification.convergence.tests.fake_sph with the
+    repository root on PYTHONPATH; its path."""
     path = os.path.join(directory, "sph")
     with open(path, "w") as f:
-        f.write(f"#!/bin/sh\nexec '{sys.executable}' '{os.path.abspath(__file__)}' \"$@\"\n")
+        f.write(f"#!/bin/sh\nPYTHONPATH='{REPO_ROOT}'${{PYTHONPATH:+:$PYTHONPATH}} exec "
+                f"'{sys.executable}' -m verification.convergence.tests.fake_sph \"$@\"\n")
     os.chmod(path, os.stat(path).st_mode | stat.S_IEXEC)
     return path
 
@@ -53,22 +55,22 @@ def main(argv):
     cmd = argv[0]
     if cmd == "run" and argv[1] == "--restart":
         out = argv[2]
-        if not os.path.exists(os.path.join(out, "INTERRUPTED")) or \
+        if not os.path.exists(markers.path(out, markers.INTERRUPTED)) or \
                 not os.listdir(os.path.join(out, "checkpoints")):
             print(f"sph: cannot restart '{out}'", file=sys.stderr)
             return 2
-        resolved = yamlio.load_file(os.path.join(out, "scene.resolved.yaml"))
-        os.remove(os.path.join(out, "INTERRUPTED"))
+        resolved = yaml_io.load_file(markers.path(out, markers.RESOLVED_SCENE))
+        os.remove(markers.path(out, markers.INTERRUPTED))
         if os.environ.get("FAKE_SPH_CALLS"):
             with open(os.environ["FAKE_SPH_CALLS"], "a") as f:
                 f.write("restart:" + resolved["name"] + "\n")
         with open(os.path.join(out, "engine.txt")) as f:
             engine = f.read().strip()
-        finish(out, resolved, resolved["name"], os.path.join(out, "scene.resolved.yaml"),
+        finish(out, resolved, resolved["name"], markers.path(out, markers.RESOLVED_SCENE),
                engine)
         return 0
     scene_path = argv[1]
-    scene = yamlio.load_file(scene_path)
+    scene = yaml_io.load_file(scene_path)
     name = scene["name"]
     if cmd == "validate":
         if os.environ.get("FAKE_SPH_INVALID") and os.environ["FAKE_SPH_INVALID"] in name:
@@ -97,10 +99,10 @@ def main(argv):
     num.setdefault("kernel", "hyperbolic")
     num.setdefault("cfl_number", 0.2)
     resolved["numerics"] = num
-    with open(os.path.join(out, "scene.resolved.yaml"), "w") as f:
-        f.write(yamlio.dumps(resolved))
+    with open(markers.path(out, markers.RESOLVED_SCENE), "w") as f:
+        f.write(yaml_io.dumps(resolved))
     if os.environ.get("FAKE_SPH_FAIL") and os.environ["FAKE_SPH_FAIL"] in name:
-        with open(os.path.join(out, "FAILED"), "w") as f:
+        with open(markers.path(out, markers.FAILED), "w") as f:
             f.write("fake failure\n")
         open(os.path.join(out, "timeseries.csv.incomplete"), "w").close()
         return 1
@@ -109,7 +111,7 @@ def main(argv):
     if os.environ.get("FAKE_SPH_INTERRUPT") and os.environ["FAKE_SPH_INTERRUPT"] in name:
         os.makedirs(os.path.join(out, "checkpoints"))
         open(os.path.join(out, "checkpoints", "checkpoint_000000000005.h5"), "w").close()
-        with open(os.path.join(out, "INTERRUPTED"), "w") as f:
+        with open(markers.path(out, markers.INTERRUPTED), "w") as f:
             f.write("SIGINT at step 5\n")
         return 4
     finish(out, resolved, name, scene_path, engine)

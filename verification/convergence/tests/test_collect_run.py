@@ -9,9 +9,8 @@ import tempfile
 import types
 import unittest
 
-from tests import _paths  # noqa: F401  (sys.path)
-from sph_convergence import plan as planmod
-from sph_convergence import results, runner
+from verification.convergence import plan as planmod
+from verification.convergence import results, runner
 
 PEAK = 1000.0
 

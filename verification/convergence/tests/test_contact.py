@@ -1,4 +1,4 @@
-"""sph_convergence.contact and contact_onset.py on synthetic run directories whose answers are
+"""verification.convergence.contact and contact_onset.py on synthetic run directories whose answers are
 known: a force that grows linearly with the depth from a known onset, energy columns with known
 values at the time of the maximum depth; missing outputs are errors naming the file."""
 import io
@@ -9,10 +9,7 @@ import tempfile
 import unittest
 from contextlib import redirect_stderr, redirect_stdout
 
-from tests import _paths  # noqa: F401  (sys.path)
-from sph_convergence import contact
-
-import contact_onset
+from verification.convergence import contact, contact_onset
 
 PEAK = 1000.0
 H = 0.004          # smoothing length (m)

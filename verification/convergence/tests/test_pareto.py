@@ -1,8 +1,7 @@
 """Pareto front and cheapest-run query on hand-made sets."""
 import unittest
 
-from tests import _paths  # noqa: F401
-from sph_convergence import pareto as P
+from verification.convergence import pareto_front as P
 
 
 def pts(*pairs):
@@ -116,7 +115,7 @@ class Reference(unittest.TestCase):
         return S()
 
     def test_methods_and_fallbacks(self):
-        from sph_convergence import results
+        from verification.convergence import results
         good_fit = {"f0": 11.0, "order": 1.5, "at_bound": False}
         r = results.reference_values(self.study("finest_triplet"), self.analysis(10.0, good_fit))
         self.assertEqual(r["a"]["value"], 10.0)

@@ -10,8 +10,8 @@ import sys
 import tempfile
 import unittest
 
-from tests import _paths
-from tests import fake_sph
+from . import _paths
+from . import fake_sph
 
 CONVERGE = os.path.join(_paths.PACKAGE_DIR, "converge.py")
 PARETO = os.path.join(_paths.PACKAGE_DIR, "pareto.py")

@@ -11,10 +11,10 @@ import sys
 import tempfile
 import unittest
 
-from tests import _paths
-from tests import fake_sph
-from sph_convergence import plan as planmod
-from sph_convergence import runner, studyfile
+from . import _paths
+from . import fake_sph
+from verification.convergence import plan as planmod
+from verification.convergence import runner, studyfile
 
 CONVERGE = os.path.join(_paths.PACKAGE_DIR, "converge.py")
 BASE = os.path.join(_paths.REPO_ROOT, "data", "scenes", "tiny", "footpad-impact.yaml")
@@ -186,7 +186,7 @@ class Stale(Base):
         resolved["numerics"] = dict(resolved["numerics"], smoothing_length_ratio=1.7,
                                     kernel="hyperbolic", cfl_number=0.2)
         with open(os.path.join(run.run_dir, "scene.resolved.yaml"), "w") as f:
-            f.write(planmod.yamlio.dumps(resolved))
+            f.write(planmod.yaml_io.dumps(resolved))
         with open(os.path.join(run.run_dir, "summary.json"), "w") as f:
             json.dump({"scene": {"name": run.scene_doc["name"]},
                        "engine": {"name": "gpu", "precision": precision}}, f)

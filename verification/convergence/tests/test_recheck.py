@@ -11,9 +11,9 @@ import tempfile
 import unittest
 from contextlib import redirect_stdout
 
-from tests import _paths  # noqa: F401  (sys.path)
+from verification.convergence import recheck
 
-import recheck
+from . import _paths
 
 COMMITTED = os.path.join(_paths.REPO_ROOT, "verification", "convergence", "results", "convergence-paper-case2")
 PARETO = [os.path.join(_paths.REPO_ROOT, "benchmarks", "results", "convergence-" + s)

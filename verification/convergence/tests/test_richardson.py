@@ -3,8 +3,7 @@ Table 1."""
 import math
 import unittest
 
-from tests import _paths  # noqa: F401
-from sph_convergence import richardson as R
+from verification.convergence import richardson as R
 
 
 def power_law(f0, C, p):

@@ -8,7 +8,7 @@ import sys
 import tempfile
 import unittest
 
-from tests import _paths
+from . import _paths
 
 CONVERGE = os.path.join(_paths.PACKAGE_DIR, "converge.py")
 

@@ -7,8 +7,8 @@ import sys
 import tempfile
 import unittest
 
-from tests import _paths
-from sph_convergence import studyfile
+from . import _paths
+from verification.convergence import studyfile
 
 GOOD = """\
 name: t

@@ -1,16 +1,22 @@
-"""The YAML subset reader/writer: shipped scene and study files, errors with line numbers."""
+"""The tools' YAML (verification.common.yaml_io, PyYAML read as the program reads scenes): the
+shipped scene and study files, YAML 1.2 floats, errors with line numbers, a repeated key, and
+writing that reads back the same.
+
+(`a: {x 1}`, once refused by the hand-written parser this module replaced, is valid YAML, a
+mapping {"x 1": null}, and no longer among the errors.)"""
 import glob
 import math
 import os
 import unittest
 
-from tests import _paths
-from sph_convergence import yamlio
+from verification.common import yaml_io
+
+from . import _paths
 
 
 class Reading(unittest.TestCase):
     def test_blocks_lists_flow_and_comments(self):
-        doc = yamlio.loads(
+        doc = yaml_io.loads(
             "# comment\n"
             "name: a-b_c.1   # trailing\n"
             "numerics:\n"
@@ -45,28 +51,28 @@ class Reading(unittest.TestCase):
         self.assertTrue(math.isinf(doc["flags"][3]))
 
     def test_block_scalars(self):
-        doc = yamlio.loads("description: >-\n  two lines\n  folded\n\nnext: 1\n"
+        doc = yaml_io.loads("description: >-\n  two lines\n  folded\n\nnext: 1\n"
                            "lit: |\n  a\n  b\n")
         self.assertEqual(doc["description"], "two lines folded")
         self.assertEqual(doc["next"], 1)
         self.assertEqual(doc["lit"], "a\nb\n")
 
     def test_duplicate_key_is_an_error(self):
-        with self.assertRaises(yamlio.YamlError) as cm:
-            yamlio.loads("a: 1\nb: 2\na: 3\n", filename="s.yaml")
+        with self.assertRaises(yaml_io.YamlError) as cm:
+            yaml_io.loads("a: 1\nb: 2\na: 3\n", filename="s.yaml")
         self.assertIn("s.yaml:3", str(cm.exception))
         self.assertIn("'a' given twice", str(cm.exception))
 
     def test_errors_name_the_line(self):
         for text, line in (("a: [1, 2\n", 1), ("a: 1\n   b: 2\n", 2), ("a:\n\tb: 1\n", 2),
-                           ("a: 1\n---\nb: 2\n", 2), ("a: {x 1}\n", 1)):
-            with self.assertRaises(yamlio.YamlError, msg=text) as cm:
-                yamlio.loads(text, filename="f.yaml")
+                           ("a: 1\n---\nb: 2\n", 2)):
+            with self.assertRaises(yaml_io.YamlError, msg=text) as cm:
+                yaml_io.loads(text, filename="f.yaml")
             self.assertIn(f"f.yaml:{line}", str(cm.exception))
 
     def test_missing_file(self):
-        with self.assertRaises(yamlio.YamlError):
-            yamlio.load_file("/nonexistent/x.yaml")
+        with self.assertRaises(yaml_io.YamlError):
+            yaml_io.load_file("/nonexistent/x.yaml")
 
 
 class ShippedFiles(unittest.TestCase):
@@ -82,8 +88,8 @@ class ShippedFiles(unittest.TestCase):
         for path in self.files():
             if "/broken/" in path:
                 continue
-            doc = yamlio.load_file(path)
-            self.assertEqual(yamlio.loads(yamlio.dumps(doc)), doc, path)
+            doc = yaml_io.load_file(path)
+            self.assertEqual(yaml_io.loads(yaml_io.dumps(doc)), doc, path)
             n += 1
         self.assertGreater(n, 10)
 
@@ -112,14 +118,14 @@ class ShippedFiles(unittest.TestCase):
                     ref = yaml.safe_load(f)
             except yaml.YAMLError:
                 continue
-            self.assertEqual(norm(yamlio.load_file(path)), norm(ref), path)
+            self.assertEqual(norm(yaml_io.load_file(path)), norm(ref), path)
 
 
 class Writing(unittest.TestCase):
     def test_numbers_round_trip_exactly(self):
         doc = {"a": 0.0023811016, "b": [0.1 + 0.2, 1e-300, 3.0e6], "c": -4, "s": "hyperbolic",
                "t": "true", "n": "0.3", "e": "", "nested": {"x": [{"k": 1}, {"k": 2}]}}
-        back = yamlio.loads(yamlio.dumps(doc, header="a header\nline two"))
+        back = yaml_io.loads(yaml_io.dumps(doc, header="a header\nline two"))
         self.assertEqual(back, doc)
 
 

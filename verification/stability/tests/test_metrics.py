@@ -1,11 +1,10 @@
-"""The metrics of sph_stability/metrics.py on synthetic particle sets with known answers."""
+"""The metrics of verification/stability/metrics.py on synthetic particle sets with known answers."""
 import math
 import unittest
 
 import numpy as np
 
-from tests import _paths  # noqa: F401
-from sph_stability import metrics as m
+from verification.stability import metrics as m
 
 DP = 0.01
 
@@ -138,7 +137,7 @@ class KernelSum(unittest.TestCase):
         # bounds.DISORDER = 0.15: jitter giving D = 0.15 makes the kernel sum fluctuate less
         # than a perfect lattice's own zeroth-order error at h/dp = 1.7 (1.0154 - 1); jitter
         # giving D = 0.2 makes it fluctuate more
-        from sph_stability import bounds
+        from verification.stability import bounds
         p = m.lattice((20, 20, 20), DP)
         c = interior(p, 4.5)
         h = 1.7 * DP

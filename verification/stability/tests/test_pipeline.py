@@ -11,7 +11,7 @@ import sys
 import tempfile
 import unittest
 
-from tests import _paths
+from . import _paths
 
 TOOL = os.path.join(_paths.PACKAGE_DIR, "stability.py")
 

@@ -9,8 +9,8 @@ import unittest
 
 import yaml
 
-from tests import _paths
-from sph_stability import scenes, studies
+from . import _paths
+from verification.stability import scenes, studies
 
 SCENE_DIR = os.path.join(_paths.REPO_ROOT, "data", "scenes", "stability")
 REAL_SPH = os.environ.get("SPH_EXECUTABLE")

@@ -1,8 +1,7 @@
-"""The ladder + bisection of sph_stability/search.py with synthetic stability predicates."""
+"""The ladder + bisection of verification/stability/search.py with synthetic stability predicates."""
 import unittest
 
-from tests import _paths  # noqa: F401
-from sph_stability import search
+from verification.stability import search
 
 LADDER = (0.2, 0.4, 0.6, 0.8, 1.0)
 

@@ -1,0 +1,1 @@
+"""Tests of validation.paraview (paraview_units, paraview_xdmf)."""

@@ -1,0 +1,1 @@
+"""The documented commands on committed results (ctest committed_results_commands)."""

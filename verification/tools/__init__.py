@@ -1,0 +1,1 @@
+"""Small stand-alone tools on run directories (check_snapshot_h5py)."""
