@@ -15,6 +15,7 @@ import dataclasses
 import os
 import random
 import shutil
+import signal
 import subprocess
 
 from verification.common import modules
@@ -22,7 +23,7 @@ from verification.common import modules
 PVPYTHON_VARIABLE = "SPH_PVPYTHON"
 INSTALL_HINT = ("Debian: paraview python3-paraview xvfb, e.g. "
                 "scripts/install-deps.sh --with-paraview")
-XVFB_SCREEN = "-screen 0 1920x1080x24"
+XVFB_SCREEN = "-screen 0 1920x1080x24 -noreset"
 X_FAILURE = "bad X server connection"
 X_RETRIES = 2
 
@@ -45,21 +46,52 @@ class Launcher:
             line = [self.xvfb_run, "-a", *start, "-s", XVFB_SCREEN] + line
         return line
 
-    def run(self, module, args=(), timeout=600):
+    def run(self, module, args=(), timeout=600, extra_env=None):
         """subprocess.CompletedProcess of the module (text output captured), with the
-        repository root on PYTHONPATH. Two `xvfb-run -a` started at once can take the same
-        display (each sees it free; one X server then fails and its pvpython aborts with "bad
-        X server connection"): the search starts at a number drawn for this call, and such a
-        run is tried again (X_RETRIES times) from another."""
+        repository root on PYTHONPATH (and extra_env); subprocess.TimeoutExpired past timeout
+        seconds (None: no limit).
+
+        Under xvfb-run: two `xvfb-run -a` started at once can take the same display (each
+        sees it free; one X server then fails and its pvpython aborts with "bad X server
+        connection"), so the search starts at a number drawn for this call and such a run is
+        tried again (X_RETRIES times) from another. The X server runs with -noreset: by
+        default Xvfb resets when its last client disconnects, and ParaView, which connects
+        twice, then failed about one start in two on a loaded machine with the same message.
+        Each attempt is its own process group, ended whole afterwards: an xvfb-run that stops
+        before its clean-up (killed at the timeout, or failing to remove its temporary folder)
+        would otherwise leave its Xvfb running."""
         draw = random.Random()
-        for attempt in range(X_RETRIES + 1):
+        for _ in range(X_RETRIES + 1):
             server = draw.randrange(100, 30000) if self.xvfb_run else None
-            proc = subprocess.run(self.command(module, args, server), capture_output=True,
-                                  text=True, timeout=timeout, env=modules.environ_with_root())
+            proc = _run_group(self.command(module, args, server), timeout,
+                              dict(modules.environ_with_root(), **(extra_env or {})))
             if not (self.xvfb_run and proc.returncode != 0 and
                     X_FAILURE in (proc.stdout or "") + (proc.stderr or "")):
                 break
         return proc
+
+
+def _run_group(line, timeout, env):
+    """subprocess.run(line) in a new process group (session), whatever is left of the group
+    ended (SIGTERM) when it returns or times out."""
+    child = subprocess.Popen(line, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             env=env, start_new_session=True)
+    try:
+        out, err = child.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        _end_group(child.pid)
+        child.communicate()
+        raise
+    finally:
+        _end_group(child.pid)
+    return subprocess.CompletedProcess(line, child.returncode, out, err)
+
+
+def _end_group(pgid):
+    try:
+        os.killpg(pgid, signal.SIGTERM)
+    except (ProcessLookupError, PermissionError):
+        pass
 
 
 def find_launcher(display=True, environ=None):

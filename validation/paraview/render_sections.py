@@ -1,9 +1,11 @@
 #!/usr/bin/env pvpython
 """Mid-plane sections of a run's snapshots, rendered by ParaView from its snapshots.xdmf.
 
-Usage (Debian's ParaView 5.11 renders only through an X server, hence xvfb-run), from the
-repository root (or by the file's path: validation/paraview/render_sections.py):
-  xvfb-run -a pvpython -m validation.paraview.render_sections RUN_DIR [--out DIR]
+Usage, from the repository root (or by the file's path: validation/paraview/render_sections.py),
+under pvpython with an X server (Debian's ParaView 5.11 renders only through one:
+`xvfb-run -a -s "-screen 0 1920x1080x24 -noreset" pvpython -m ...`), or from any Python, which
+then runs it so itself:
+  python3 -m validation.paraview.render_sections RUN_DIR [--out DIR]
       [--snapshot N ...] [--field sigma_zz|plastic_strain ...] [--size W H]
       [--plane-y Y] [--body NAME] [--reader Xdmf3ReaderS|Xdmf3ReaderT|XDMFReader]
 
@@ -21,8 +23,12 @@ step, time, field and body outline (loops, bounds), and the ranges.
 A decomposed run (sph-mpi: one file per rank and snapshot) renders the same way: its ranks'
 grids are merged first.
 
-Exit status 0 when every PNG was written; 2 for a run directory without snapshots.xdmf or a
-readable scene.resolved.yaml, or a bad argument; 1 when ParaView failed. See
+Run without an X server (no DISPLAY) or by a Python without ParaView (`python3 -m
+validation.paraview.render_sections ...`), it runs itself under pvpython and xvfb-run
+(validation/paraview/launcher.py). Exit status 0 when every
+PNG was written; 2 for a run directory without snapshots.xdmf or a readable
+scene.resolved.yaml, or a bad argument; 1 when ParaView failed; 3 when ParaView (pvpython, or
+the X server for the render) is not installed. See
 validation/paraview/README.md.
 """
 if __name__ == "__main__" and not __package__:
@@ -44,7 +50,7 @@ import sys
 from validation.analysis import snapshots as run_snapshots
 from validation.paraview import colour_range, fields, snapshot_times
 
-USAGE_ERROR, RENDER_ERROR = 2, 1
+USAGE_ERROR, RENDER_ERROR, NO_PARAVIEW = 2, 1, 3
 TIME_TOLERANCE = 1e-9   # relative, between the reader's time values and the index's
 
 
@@ -171,8 +177,40 @@ def render(args):
     return out, renders
 
 
+RELAUNCHED = "SPH_RENDER_SECTIONS_RELAUNCHED"
+
+
+def _can_render_here():
+    """True with ParaView importable and an X server to render through (DISPLAY)."""
+    try:
+        import paraview  # noqa: F401  (pvpython's; Debian's python3-paraview too)
+    except ImportError:
+        return False
+    return bool(os.environ.get("DISPLAY"))
+
+
+def _under_pvpython(argv):
+    """The same command under pvpython and xvfb-run (launcher.run), its output passed on and its
+    exit status returned: for a Python without ParaView, or without an X server (Debian's
+    ParaView then crashes in its first render); 3 when ParaView or xvfb-run is missing."""
+    from validation.paraview import launcher
+    try:
+        pv = launcher.find_launcher(display=True)
+    except launcher.ParaViewMissing as err:
+        print(f"render_sections.py: {err}", file=sys.stderr)
+        return NO_PARAVIEW
+    proc = pv.run("validation.paraview.render_sections", argv, timeout=None,
+                  extra_env={RELAUNCHED: "1"})
+    sys.stdout.write(proc.stdout)
+    sys.stderr.write(proc.stderr)
+    return proc.returncode if proc.returncode >= 0 else 128 - proc.returncode
+
+
 def main(argv=None):
-    args = parse_args(sys.argv[1:] if argv is None else argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parse_args(argv)
+    if not _can_render_here() and not os.environ.get(RELAUNCHED):
+        return _under_pvpython(argv)
     try:
         out, renders = render(args)
     except UsageError as err:

@@ -18,7 +18,8 @@ final 95: four snapshots), on the CPU engine. Checked:
   - render_sections.py writes one PNG per snapshot and field (sigma_zz, plastic_strain) of the
     requested size, the soil in colour, the walls and body grey, and a body outline that
     follows the body's particles (bounds within 0.2 dp of theirs +- dp/2, at each time);
-  - render_sections.py refuses a run without snapshots.xdmf (exit 2, naming the file).
+  - render_sections.py run by Debian's python3 without DISPLAY runs itself under pvpython and
+    xvfb-run; it refuses a run without snapshots.xdmf (exit 2, naming the file).
 """
 
 import argparse
@@ -37,7 +38,7 @@ import h5py
 import numpy as np
 
 from validation.paraview import launcher, xdmf_check
-from verification.common import REPO_ROOT
+from verification.common import REPO_ROOT, modules
 
 SPH = None
 SOURCE_DIR = REPO_ROOT
@@ -220,6 +221,22 @@ class ParaViewReadsTheRun(unittest.TestCase):
                 self.assertAlmostEqual(bounds[hi], behind[:, axis].max() + dp / 2, delta=0.2 * dp)
         first, last = renders[0]["body_outline"]["bounds_m"], renders[-1]["body_outline"]["bounds_m"]
         self.assertLess(last[4], first[4] - dp / 2)       # the footpad went down
+
+    def test_render_from_debian_python(self):
+        # without DISPLAY, run by Debian's python3: it runs itself under pvpython and xvfb-run
+        try:
+            launcher.find_launcher(display=True)
+        except launcher.ParaViewMissing as err:
+            self.skipTest(str(err))
+        out = os.path.join(self.tmp, "renders-python3")
+        env = {k: v for k, v in modules.environ_with_root().items() if k != "DISPLAY"}
+        proc = subprocess.run([sys.executable, "-m", RENDER, self.run_dir, "--snapshot", "-1",
+                               "--field", "sigma_zz", "--out", out, "--size", "320", "200"],
+                              capture_output=True, text=True, timeout=600, env=env)
+        self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertIn("1 PNG files", proc.stdout)
+        last = self.want["last"]["name"]
+        self.assertEqual(png_size(os.path.join(out, f"{last}_sigma_zz.png")), (320, 200))
 
     def test_render_refuses_a_run_without_index(self):
         try:

@@ -15,7 +15,9 @@ import copy
 import json
 import os
 import stat
+import subprocess
 import tempfile
+import time
 import unittest
 
 import h5py
@@ -24,6 +26,20 @@ import numpy as np
 from validation.paraview import body_outline, colour_range, fields, launcher
 from validation.paraview import snapshot_times, xdmf_check
 from verification.common import REPO_ROOT
+
+
+def alive(pid, wait_s=5.0):
+    """True while process pid runs (a zombie counts as ended), waiting up to wait_s for it to go."""
+    end = time.time() + wait_s
+    while True:
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                running = f.read().split(")")[-1].split()[0] != "Z"
+        except OSError:
+            running = False
+        if not running or time.time() > end:
+            return running
+        time.sleep(0.05)
 
 
 def write_snapshot(path, step, time_s, n, offset=0, rng=None):
@@ -117,6 +133,19 @@ class Launcher(unittest.TestCase):
         line = launcher.find_launcher(display=True, environ={"PATH": self.d}).command("m")
         self.assertEqual(line[:2], [xvfb, "-a"])
         self.assertEqual(line[-3:], [pv, "-m", "m"])
+
+    def test_a_run_leaves_no_process_behind(self):
+        # what xvfb-run may leave (its Xvfb, when it stops before its clean-up) is ended with
+        # the run's process group, at its end and at its timeout
+        pid_file = os.path.join(self.d, "pid")
+        leftover = f"sleep 60 >/dev/null 2>&1 & echo $! > {pid_file}"
+        launcher._run_group(["sh", "-c", leftover], 30, os.environ)
+        with open(pid_file) as f:
+            self.assertFalse(alive(int(f.read())))
+        with self.assertRaises(subprocess.TimeoutExpired):
+            launcher._run_group(["sh", "-c", leftover + "; sleep 60"], 1, os.environ)
+        with open(pid_file) as f:
+            self.assertFalse(alive(int(f.read())))
 
     def test_children_find_the_package(self):
         env = launcher.modules.environ_with_root({"PYTHONPATH": "/x"})
