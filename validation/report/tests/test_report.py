@@ -5,7 +5,8 @@ Checked: make_report.py exits 0; report.html has the case table with the complet
 have data exist as PNG files and every <img> in the page points to an existing file; the
 figures without data are marked gaps (plate sinkage); provenance rows carry the runs' commits
 and engine; the page has no script or external resource; the report over an output root
-(results.json alone) gives the same tables."""
+(results.json alone) gives the same tables; without pvpython (or with --no-paraview) the
+ParaView section says it is not drawn, with no gap or warning."""
 import os
 import re
 import subprocess
@@ -134,6 +135,25 @@ class ReportWithGaps(unittest.TestCase):
             html2 = f.read()
         self.assertEqual(re.search(r'<table id="case-table">.*?</table>', html2, re.S).group(0),
                          self.table("case-table").join(['<table id="case-table">', "</table>"]))
+
+    def test_paraview_sections_said_absent_or_not_asked(self):
+        # ParaView is optional: without pvpython, or with --no-paraview, the section says so,
+        # and that is no gap and no warning (the synthetic runs have no snapshots.xdmf either)
+        for extra, env, needle in (
+                ([], {"SPH_PVPYTHON": os.path.join(self.tmp.name, "no-pvpython")},
+                 '<p class="note" id="paraview-absent">Not drawn here: SPH_PVPYTHON='),
+                (["--no-paraview"], {}, "Not drawn: make_report.py --no-paraview.")):
+            d = os.path.join(self.tmp.name, "rep-paraview-" + str(len(extra)))
+            p = subprocess.run([sys.executable, "-B", _paths.MAKE_REPORT, self.out, "--out", d]
+                               + extra, capture_output=True, text=True, timeout=600,
+                               env=dict(os.environ, MPLBACKEND="Agg", **env))
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "report.html"), encoding="utf-8") as f:
+                html = f.read()
+            self.assertIn('<h2 id="sec-paraview">', html)
+            self.assertIn(needle, html)
+            self.assertNotIn("paraview", "\n".join(ln for ln in p.stderr.splitlines()
+                                                   if "warning:" in ln).lower())
 
 
 if __name__ == "__main__":

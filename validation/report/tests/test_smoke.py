@@ -13,7 +13,8 @@ back (each case's 'fitted' theory JSON carries that k_eq); report.html has the t
 case table, theory per set, brackets, fit, stages, energy partition, craters, health,
 provenance); each case table row has the peak force of its summary.json; every <img> points
 to an existing PNG, and the figures with data exist (histories, comparisons, plate sinkage,
-stages, hemisphere, craters, the analysis PNGs); provenance names every run's commit, engine
+stages, hemisphere, craters, the analysis PNGs; where pvpython is installed the ParaView
+sections of every run, else the note saying why not); provenance names every run's commit, engine
 and precision from summary.json; no case is marked as a gap and make_report.py warns of none;
 results.json names the runs relative to the output root (outside the repository), not by
 this machine's absolute paths.
@@ -139,6 +140,19 @@ class Smoke(unittest.TestCase):
                     "tiny-v4-m1.5-stress_midplane"):
             self.assertIn(f'<figure id="fig-{key}">', self.html, key)
         self.assertNotIn('class="gapfig"', self.html)
+
+    def test_paraview_sections(self):
+        # where pvpython is installed, the final snapshot of every complete run rendered by
+        # ParaView (validation/paraview); elsewhere the page says why not
+        from validation.paraview import renders
+        available, why = renders.paraview_status()
+        self.assertIn('<h2 id="sec-paraview">', self.html)
+        if not available:
+            self.assertIn('id="paraview-absent"', self.html)
+            return
+        for name, c in self.res["cases"].items():
+            for field in ("sigma_zz", "plastic_strain"):
+                self.assertIn(f'<figure id="fig-{name}-paraview-{field}">', self.html, name)
 
     def test_provenance(self):
         prov = self.table("provenance")
