@@ -370,9 +370,10 @@ __device__ inline void add_momentum_pair(const ParticleView<Real>& p, const Mome
   // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
   const Real w = t.tensile || tensile_j ? form.kernel.value(r) : Real(0);
   const PairSide side_i{t.kind, t.body};
+  const PairSide side_j = side_of(p, j);  // a load the compiler drops where the treatment ignores it
   const MomentumPair<Real> pair =
-      momentum_pair(t.point, Boundary::presented(side_i, t.point, pj, side_of(p, j)), xj.w, w, grad_w, prm);
-  sums.acceleration += pair.acceleration + Boundary::extra_acceleration(side_i, side_of(p, j), x_ij, r, xj.w);
+      momentum_pair(t.point, Boundary::presented(side_i, t.point, pj, side_j), xj.w, w, grad_w, prm);
+  sums.acceleration += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, xj.w);
   sums.viscous += pair.viscous_acceleration;
   sums.artificial_stress += pair.artificial_stress_acceleration;
 }

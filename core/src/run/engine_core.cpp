@@ -103,15 +103,22 @@ void EngineCore::close_kick(const PairTermPowers& viscous, const PairTermPowers&
 }
 
 EngineState EngineCore::save(const Engine& engine) const {
-  std::vector<BodyState> bodies;
-  for (const HostRigidBody& b : bodies_) bodies.push_back(body_state(b));
-  EngineState out = common_state(engine, dt_, settling_, std::move(bodies), accumulated_, wall_force_, wall_impulse_,
-                                 gravity_impulse_);
+  EngineState out;
+  out.engine = engine.name();
+  out.precision = engine.precision();
+  out.particle_count = engine.particle_count();
+  out.step = step_;
+  out.time_s = time_;
+  out.dt_s = dt_;
+  out.settling = settling_;
+  for (const HostRigidBody& b : bodies_) out.bodies.push_back(body_state(b));
+  out.accumulated = accumulated_;
+  out.wall_force = wall_force_;
+  out.wall_impulse = wall_impulse_;
+  out.gravity_impulse = gravity_impulse_;
   out.pair_work = {viscous_work_.opening_power_w(), viscous_work_.along_acceleration_w_s(),
                    artificial_stress_work_.opening_power_w(), artificial_stress_work_.along_acceleration_w_s()};
   out.soil_mass_kg = soil_mass_;
-  out.step = step_;  // the core's own count and clock (the engine's report them from here)
-  out.time_s = time_;
   return out;
 }
 

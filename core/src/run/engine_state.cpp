@@ -191,25 +191,6 @@ EngineState EngineState::from_records(const StateRecord& r, StateRecord data) {
   return s;
 }
 
-EngineState common_state(const Engine& engine, double dt_s, bool settling, std::vector<BodyState> bodies,
-                         const EnergyBudget& accumulated, const Vec3<double>& wall_force,
-                         const Vec3<double>& wall_impulse, const Vec3<double>& gravity_impulse) {
-  EngineState out;
-  out.engine = engine.name();
-  out.precision = engine.precision();
-  out.particle_count = engine.particle_count();
-  out.step = engine.step_count();
-  out.time_s = engine.time();
-  out.dt_s = dt_s;
-  out.settling = settling;
-  out.bodies = std::move(bodies);
-  out.accumulated = accumulated;
-  out.wall_force = wall_force;
-  out.wall_impulse = wall_impulse;
-  out.gravity_impulse = gravity_impulse;
-  return out;
-}
-
 void require_compatible(const EngineState& state, const std::string& name, const std::string& precision,
                         std::size_t particles, std::size_t bodies) {
   std::ostringstream s;

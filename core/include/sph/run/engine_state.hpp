@@ -147,12 +147,6 @@ struct EngineState {
   static EngineState from_records(const StateRecord& common, StateRecord data);
 };
 
-/// What both engines' save_state() write first: the common part of `engine`'s state (name,
-/// precision, particle count, step, time) with the given values; `data` left empty.
-EngineState common_state(const Engine& engine, double dt_s, bool settling, std::vector<BodyState> bodies,
-                         const EnergyBudget& accumulated, const Vec3<double>& wall_force,
-                         const Vec3<double>& wall_impulse, const Vec3<double>& gravity_impulse);
-
 /// Throws std::runtime_error unless `state` was saved by engine `name` at `precision` with
 /// `particles` particles and `bodies` bodies: the message names what differs.
 void require_compatible(const EngineState& state, const std::string& name, const std::string& precision,
