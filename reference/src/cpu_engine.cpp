@@ -12,6 +12,7 @@
 #include "sph/physics/artificial_terms.hpp"
 #include "sph/physics/constitutive/drucker_prager_model.hpp"
 #include "sph/physics/state_checks.hpp"
+#include "sph/reference/mirror_domain.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/watchdog.hpp"
 
@@ -47,6 +48,14 @@ double CpuEngine::bytes_per_particle(double smoothing_length_ratio, double skin_
 CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions options)
     : scene_(scene), options_(options), p_(std::move(particles)), core_(scene_) {
   if (options_.threads > 0) omp_set_num_threads(options_.threads);
+  decomposed_ = options_.domain != nullptr;
+  if (scene_.domain.symmetry != DomainSymmetry::none) {
+    if (decomposed_)
+      throw std::invalid_argument("CPU engine: domain.symmetry " + std::string(to_string(scene_.domain.symmetry)) +
+                                  " cannot run decomposed over MPI ranks; run it with sph run");
+    mirror_ = std::make_unique<MirrorDomain>(mirror_planes(scene_));
+    options_.domain = mirror_.get();
+  }
   material_ = derived_material(scene_);
   dp_ = scene_.numerics.particle_spacing_m;
   h_ = scene_.smoothing_length_m();
@@ -369,7 +378,7 @@ void CpuEngine::save_particle_state(StateRecord& r) const {
 
 void CpuEngine::restore_state(const EngineState& s) {
   require_compatible(s, name(), precision(), particle_count(), core_.bodies().size());
-  EngineCore::require_same_decomposition(s, options_.domain != nullptr);
+  EngineCore::require_same_decomposition(s, decomposed_);
   // A subdomain's part of the gathered record (the domain takes its own state from it).
   const StateRecord local = options_.domain ? options_.domain->scatter_state(s.data) : StateRecord{};
   const StateRecord& r = options_.domain ? local : s.data;

@@ -5,12 +5,12 @@
 
 namespace sph {
 
-HostRigidBody make_host_rigid_body(const BodyParams& b, double z_surface) {
+HostRigidBody make_host_rigid_body(const BodyParams& b, double z_surface, double share) {
   HostRigidBody body;
   body.geometry = BodyGeometry::from(b);
   const MassProperties mp = mass_properties(body.geometry, b.mass_kg);
-  body.state.mass = b.mass_kg;
-  body.state.inertia_body = mp.principal_inertia;
+  body.state.mass = share * b.mass_kg;
+  body.state.inertia_body = share * mp.principal_inertia;
   body.com_body_frame = mp.centre_of_mass;
   body.state.position = Vec3<double>{b.position_xy_m[0], b.position_xy_m[1], z_surface + b.initial_gap_m} +
                         mp.centre_of_mass;

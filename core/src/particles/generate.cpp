@@ -7,6 +7,10 @@
 //    axis for a body of several pads), keeping the points within `particle_layers` dp of the
 //    body surface (a shell thick enough to fill the kernel support; the interior never meets
 //    soil).
+// With symmetry planes (domain.symmetry, sph/physics/symmetry.hpp) only the part beyond them is
+// generated: the bed lattice starts at the plane x = Lx/2 (and y = Ly/2) with round(L / (2 dp))
+// cells on that side, no wall on the plane, and each body keeps its lattice points beyond the
+// planes (the body is centred on them, so its lattice has none on a plane).
 #include "sph/particles/generate.hpp"
 
 #include <array>
@@ -24,14 +28,29 @@ struct Lattice {
   long nx, ny, nz;  // soil cells per axis
   long layers;      // wall layers
   double dp;
+  double x_origin = 0, y_origin = 0;  // the low edge of the generated bed (a plane, with symmetry)
+  bool x_plane = false, y_plane = false;  // a mirror plane at the low edge: no wall there
   double at(long i) const { return (static_cast<double>(i) + 0.5) * dp; }  // cell-centre coordinate
+  long wall_low_x() const { return x_plane ? 0 : -layers; }
+  long wall_low_y() const { return y_plane ? 0 : -layers; }
+  double count() const {
+    return static_cast<double>(nx + (x_plane ? 1 : 2) * layers) * static_cast<double>(ny + (y_plane ? 1 : 2) * layers) *
+           static_cast<double>(nz + layers);
+  }
 };
 
 Lattice bed_lattice(const Scene& s) {
   const double dp = s.numerics.particle_spacing_m;
+  const MirrorPlanes<double> planes = mirror_planes(s);
   auto cells = [dp](double length) { return static_cast<long>(std::floor(length / dp + 0.5)); };
-  return {cells(s.domain.bed_size_m[0]), cells(s.domain.bed_size_m[1]), cells(s.domain.bed_size_m[2]),
-          static_cast<long>(s.resolved_wall_layers()), dp};
+  const std::array<double, 3>& bed = s.domain.bed_size_m;
+  Lattice l{cells(planes.x ? 0.5 * bed[0] : bed[0]), cells(planes.y ? 0.5 * bed[1] : bed[1]), cells(bed[2]),
+            static_cast<long>(s.resolved_wall_layers()), dp};
+  l.x_plane = planes.x;
+  l.y_plane = planes.y;
+  l.x_origin = planes.x ? planes.x0 : 0.0;
+  l.y_origin = planes.y ? planes.y0 : 0.0;
+  return l;
 }
 
 /// Calls f(x, y, z, kind) for each soil and wall particle, soil first.
@@ -40,18 +59,20 @@ void for_each_bed_particle(const Lattice& l, F&& f) {
   for (long k = 0; k < l.nz; ++k)
     for (long j = 0; j < l.ny; ++j)
       for (long i = 0; i < l.nx; ++i)
-        f(l.at(i), l.at(j), l.at(k), ParticleKind::soil);
+        f(l.x_origin + l.at(i), l.y_origin + l.at(j), l.at(k), ParticleKind::soil);
   for (long k = -l.layers; k < l.nz; ++k)
-    for (long j = -l.layers; j < l.ny + l.layers; ++j)
-      for (long i = -l.layers; i < l.nx + l.layers; ++i) {
+    for (long j = l.wall_low_y(); j < l.ny + l.layers; ++j)
+      for (long i = l.wall_low_x(); i < l.nx + l.layers; ++i) {
         const bool inside = k >= 0 && i >= 0 && i < l.nx && j >= 0 && j < l.ny;
-        if (!inside) f(l.at(i), l.at(j), l.at(k), ParticleKind::wall);
+        if (!inside) f(l.x_origin + l.at(i), l.y_origin + l.at(j), l.at(k), ParticleKind::wall);
       }
 }
 
-/// Calls f(p_body_frame) for each particle of a body (origin at the lowest axis point).
+/// Calls f(p_body_frame) for each particle of a body (origin at the lowest axis point); with
+/// symmetry planes (through the axis: validation) only those beyond them.
 template <class F>
 void for_each_body_particle(const Scene& s, const BodyParams& b, F&& f) {
+  const MirrorPlanes<double> planes = mirror_planes(s);
   const double dp = s.numerics.particle_spacing_m;
   const BodyGeometry g = BodyGeometry::from(b);
   const double shell = s.resolved_body_layers(b) * dp;
@@ -66,7 +87,8 @@ void for_each_body_particle(const Scene& s, const BodyParams& b, F&& f) {
                                                     (static_cast<double>(j) + 0.5) * dp,
                                                     (static_cast<double>(k) + 0.5) * dp};
           const double d = g.depth(p);
-          if (d > 0.0 && d <= shell) f(p);
+          const bool beyond_planes = (!planes.x || p.x > 0.0) && (!planes.y || p.y > 0.0);
+          if (d > 0.0 && d <= shell && beyond_planes) f(p);
         }
 }
 
@@ -77,7 +99,11 @@ double particle_count_bound(const Scene& scene) {
   const std::array<double, 3>& bed = scene.domain.bed_size_m;
   auto cells = [dp](double length) { return std::floor(length / dp + 0.5); };
   const double layers = scene.resolved_wall_layers();
-  double count = (cells(bed[0]) + 2 * layers) * (cells(bed[1]) + 2 * layers) * (cells(bed[2]) + layers);
+  const MirrorPlanes<double> planes = mirror_planes(scene);
+  // With symmetry: the generated part, one wall fewer per plane.
+  const double across_x = planes.x ? cells(0.5 * bed[0]) + layers : cells(bed[0]) + 2 * layers;
+  const double across_y = planes.y ? cells(0.5 * bed[1]) + layers : cells(bed[1]) + 2 * layers;
+  double count = across_x * across_y * (cells(bed[2]) + layers);
   for (const BodyParams& b : scene.bodies) {
     const BodyGeometry g = BodyGeometry::from(b);
     const double across = 2 * std::ceil(g.radius / dp);
@@ -94,8 +120,7 @@ ParticleCounts count_particles(const Scene& scene) {
   ParticleCounts c;
   const Lattice l = bed_lattice(scene);
   c.soil = static_cast<std::size_t>(l.nx * l.ny * l.nz);
-  const long outer = (l.nx + 2 * l.layers) * (l.ny + 2 * l.layers) * (l.nz + l.layers);
-  c.wall = static_cast<std::size_t>(outer) - c.soil;
+  c.wall = static_cast<std::size_t>(l.count()) - c.soil;
   for (const auto& b : scene.bodies) {
     std::size_t n = 0;
     for_each_body_particle(scene, b, [&n](const Vec3<double>&) { ++n; });

@@ -17,9 +17,11 @@ EngineCore::EngineCore(const Scene& scene)
       force_factor_(scene.numerics.force_time_step_factor),
       settling_damping_per_s_(scene.initial_state.settling_damping_per_s),
       sound_speed_(DruckerPragerModel::wave_speed(derived_material(scene), scene.material.density_kg_m3)),
-      runaway_speed_(resolved_runaway_speed(scene)) {
+      runaway_speed_(resolved_runaway_speed(scene)),
+      planes_(sph::mirror_planes(scene)) {
   const double z_surface = bed_surface_z(scene);
-  for (const BodyParams& b : scene.bodies) bodies_.push_back(make_host_rigid_body(b, z_surface));
+  for (const BodyParams& b : scene.bodies)
+    bodies_.push_back(make_host_rigid_body(b, z_surface, 1.0 / planes_.domain_factor()));
 }
 
 double EngineCore::begin_step(double speed_max2, double accel_max2, double time_limit) {
@@ -78,8 +80,16 @@ void EngineCore::set_loads(const double* body_sums, const Vec3<double>& wall_par
 
 std::vector<BodyDiagnostics> EngineCore::body_diagnostics() const {
   std::vector<BodyDiagnostics> out;
-  for (const HostRigidBody& b : bodies_) out.push_back(diagnose(b, gravity_));
+  for (const HostRigidBody& b : bodies_) out.push_back(whole_body(diagnose(b, gravity_)));
   return out;
+}
+
+BodyDiagnostics EngineCore::whole_body(BodyDiagnostics d) const {
+  // The loads on the computed share, as the whole body's (symmetry.hpp); its motion is the
+  // whole body's already.
+  d.force = whole_domain_vector(d.force, planes_);
+  d.torque = whole_domain_axial(d.torque, planes_);
+  return d;
 }
 
 bool EngineCore::bodies_are_sane() const { return sph::bodies_are_sane(bodies_, runaway_speed_); }
@@ -164,6 +174,17 @@ void EngineCore::add_diagnostics(StepDiagnostics& d, double max_speed2) const {
   d.max_speed = std::sqrt(max_speed2);
   d.wall_impulse = wall_impulse_;
   d.gravity_impulse = gravity_impulse_;
+  // The whole domain's, from the computed part of a symmetric one (symmetry.hpp).
+  if (planes_.count() == 0) return;
+  const double f = planes_.domain_factor();
+  EnergyBudget& e = d.energy;
+  for (double* term : {&e.kinetic_soil, &e.kinetic_bodies, &e.gravitational, &e.elastic, &e.plastic_dissipated,
+                       &e.viscous_dissipated, &e.artificial_stress_work, &e.damping_removed, &e.drive_work})
+    *term *= f;
+  d.momentum = whole_domain_vector(d.momentum, planes_);
+  d.wall_impulse = whole_domain_vector(d.wall_impulse, planes_);
+  d.gravity_impulse = whole_domain_vector(d.gravity_impulse, planes_);
+  for (BodyDiagnostics& b : d.bodies) b = whole_body(b);
 }
 
 }  // namespace sph

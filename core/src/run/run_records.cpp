@@ -185,8 +185,11 @@ nlohmann::json run_summary(const Scene& scene, const ParticleCounts& counts, Eng
   summary["engine"] = {{"name", engine.name()}, {"precision", engine.precision()},
                        {"device", engine.device_description()}, {"selection", engine_choice_note}};
   summary["build"] = io::build_info();
+  // The computed particles; with symmetry planes the whole domain's sums stand for 2 or 4 times
+  // as many (docs/OUTPUTS.md).
   summary["particles"] = {{"soil", counts.soil}, {"wall", counts.wall}, {"body", counts.body},
-                          {"total", counts.total()}};
+                          {"total", counts.total()}, {"symmetry", to_string(scene.domain.symmetry)},
+                          {"domain_factor", mirror_planes(scene).domain_factor()}};
   const DruckerPragerMaterial<double> m = derived_material(scene);
   summary["derived"] = {{"shear_modulus_pa", m.shear_modulus}, {"bulk_modulus_pa", m.bulk_modulus},
                         {"alpha_phi", m.alpha_phi}, {"k_c_pa", m.k_c}, {"alpha_psi", m.alpha_psi},

@@ -42,6 +42,15 @@ double resolved_k0(const Scene& scene) {
   return 1.0 - std::sin(deg_to_rad(scene.material.friction_angle_deg));
 }
 
+MirrorPlanes<double> mirror_planes(const Scene& scene) {
+  MirrorPlanes<double> p;
+  p.x = scene.domain.symmetry != DomainSymmetry::none;
+  p.y = scene.domain.symmetry == DomainSymmetry::quarter;
+  p.x0 = 0.5 * scene.domain.bed_size_m[0];
+  p.y0 = 0.5 * scene.domain.bed_size_m[1];
+  return p;
+}
+
 double resolved_runaway_speed(const Scene& scene) {
   if (scene.run.runaway_speed_m_s > 0) return scene.run.runaway_speed_m_s;
   double body_speed = 0;

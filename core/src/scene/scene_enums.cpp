@@ -78,6 +78,15 @@ const char* to_string(BodyMotion v) {
   return "?";
 }
 
+const char* to_string(DomainSymmetry v) {
+  switch (v) {
+    case DomainSymmetry::none: return "none";
+    case DomainSymmetry::half: return "half";
+    case DomainSymmetry::quarter: return "quarter";
+  }
+  return "?";
+}
+
 template <>
 const std::vector<DpMatching>& enum_values<DpMatching>() {
   static const std::vector<DpMatching> v{DpMatching::triaxial_compression, DpMatching::triaxial_extension,
@@ -124,6 +133,12 @@ template <>
 const std::vector<BodyMotion>& enum_values<BodyMotion>() {
   static const std::vector<BodyMotion> v{BodyMotion::vertical, BodyMotion::free, BodyMotion::fixed,
                                                BodyMotion::prescribed};
+  return v;
+}
+
+template <>
+const std::vector<DomainSymmetry>& enum_values<DomainSymmetry>() {
+  static const std::vector<DomainSymmetry> v{DomainSymmetry::none, DomainSymmetry::half, DomainSymmetry::quarter};
   return v;
 }
 

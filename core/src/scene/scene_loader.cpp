@@ -347,7 +347,8 @@ void read_initial_state(Reader& r, const YAML::Node& node, const std::string& pa
 void read_domain(Reader& r, const YAML::Node& node, const std::string& path, DomainParams& d) {
   r.visit(node, path,
           {r.block("bed_size_m", true, [&](const YAML::Node& v, const std::string& k) { r.numbers(v, k, d.bed_size_m); }),
-           r.block("wall_layers", false, [&](const YAML::Node& v, const std::string& k) { r.layers(v, k, d.wall_layers); })});
+           r.block("wall_layers", false, [&](const YAML::Node& v, const std::string& k) { r.layers(v, k, d.wall_layers); }),
+           r.enum_field("symmetry", d.symmetry)});
 }
 
 /// Reads one body; returns whether position_xy_m was given (else it defaults to the bed centre).

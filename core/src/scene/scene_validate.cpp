@@ -326,6 +326,69 @@ void check_body_fields(Checker& c, const Scene& s, std::size_t i) {
   }
 }
 
+/// domain.symmetry (sph/physics/symmetry.hpp): the planes through the bed centre fall between
+/// lattice planes, and every body is symmetric about them and stays so: its axis on them, moving
+/// along z only, not rotating, its pads a layout the planes map onto itself.
+void check_symmetry(Checker& c, const Scene& s) {
+  if (s.domain.symmetry == DomainSymmetry::none || !c.ok("domain.symmetry")) return;
+  const MirrorPlanes<double> planes = mirror_planes(s);
+  const std::string name = to_string(s.domain.symmetry);
+  const double dp = s.numerics.particle_spacing_m;
+  const std::array<double, 3>& bed = s.domain.bed_size_m;
+  const std::array<bool, 2> on{planes.x, planes.y};
+  for (std::size_t a = 0; a < 2; ++a) {
+    const std::string key = "domain.bed_size_m[" + std::to_string(a) + "]";
+    if (!on[a] || !c.ok(key) || !c.ok("numerics.particle_spacing_m")) continue;
+    const double cells = std::floor(bed[a] / dp + 0.5);
+    if (std::fmod(cells, 2.0) != 0.0)
+      c.fail(key, "value " + format_number(bed[a]) + " is " + format_number(cells) + " particle spacings, an odd number: "
+                  "with domain.symmetry " + name + " the mirror plane through the bed centre must fall between "
+                  "particles; allowed: an even number of particle_spacing_m, e.g. " +
+                  format_approx((cells - 1) * dp) + " or " + format_approx((cells + 1) * dp));
+  }
+  const char* axis_names[2] = {"x", "y"};
+  const double centre[2] = {planes.x0, planes.y0};
+  for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+    const BodyParams& b = s.bodies[i];
+    auto k = [i](const char* leaf) { return body_key(i, leaf); };
+    for (std::size_t a = 0; a < 2; ++a)
+      if (on[a] && c.ok(k("position_xy_m")) && std::fabs(b.position_xy_m[a] - centre[a]) > 1e-9 * bed[a])
+        c.fail(k("position_xy_m"), "body '" + b.name + "' at " + axis_names[a] + " = " + format_number(b.position_xy_m[a]) +
+                                       " is off the mirror plane of domain.symmetry " + name + "; allowed: " +
+                                       axis_names[a] + " = " + format_number(centre[a]) +
+                                       " (the bed centre), or domain.symmetry: none");
+    if (c.ok(k("motion")) && b.motion == BodyMotion::free)
+      c.fail(k("motion"), "motion: free may leave the symmetry of domain.symmetry " + name +
+                              "; allowed: vertical, fixed or prescribed (along z), or domain.symmetry: none");
+    if (c.ok(k("velocity_m_s")) && (b.velocity_m_s[0] != 0.0 || b.velocity_m_s[1] != 0.0))
+      c.fail(k("velocity_m_s"), "a horizontal velocity breaks the symmetry of domain.symmetry " + name +
+                                    "; allowed: velocity_m_s = [0, 0, vz], or domain.symmetry: none");
+    const auto& w = b.angular_velocity_rad_s;
+    if (c.ok(k("angular_velocity_rad_s")) && (w[0] != 0.0 || w[1] != 0.0 || w[2] != 0.0))
+      c.fail(k("angular_velocity_rad_s"), "a spin breaks the symmetry of domain.symmetry " + name +
+                                              "; allowed: angular_velocity_rad_s = [0, 0, 0], or domain.symmetry: none");
+    if (!c.ok(k("pad_offsets_m"))) continue;
+    // Every pad's mirror image (across each plane) is a pad of the body.
+    for (std::size_t p = 0; p < b.pad_offsets_m.size(); ++p)
+      for (std::size_t a = 0; a < 2; ++a) {
+        if (!on[a]) continue;
+        std::array<double, 2> image = b.pad_offsets_m[p];
+        image[a] = -image[a];
+        bool found = false;
+        for (const auto& o : b.pad_offsets_m)
+          found = found || (std::fabs(o[0] - image[0]) <= 1e-9 && std::fabs(o[1] - image[1]) <= 1e-9);
+        if (!found) {
+          c.fail(k("pad_offsets_m") + "[" + std::to_string(p) + "]",
+                 "pad " + std::to_string(p) + " of body '" + b.name + "' at [" + format_number(b.pad_offsets_m[p][0]) +
+                     ", " + format_number(b.pad_offsets_m[p][1]) + "] has no mirror image across the " + axis_names[a] +
+                     " plane of domain.symmetry " + name + "; allowed: a pad layout symmetric about the planes (a pad at "
+                     "[" + format_number(image[0]) + ", " + format_number(image[1]) + "] too), or domain.symmetry: none");
+          break;
+        }
+      }
+  }
+}
+
 /// The particle count, in floating point, against kMaxParticleCount: a bed of 1e27 particles is
 /// refused here, before anything counts it in integers (or loops over it).
 void check_particle_count(Checker& c, const Scene& s) {
@@ -484,6 +547,7 @@ void check_cross_fields(Checker& c, const Scene& s) {
                                        format_approx(min_dist) + " for bodies at the same height");
     }
   }
+  check_symmetry(c, s);
   check_particle_count(c, s);
 }
 

@@ -147,6 +147,7 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.out << YAML::BeginMap;
   w.list("bed_size_m", s.domain.bed_size_m);
   w.layers("wall_layers", s.domain.wall_layers, s.resolved_wall_layers());
+  w.text("symmetry", to_string(s.domain.symmetry));
   w.out << YAML::EndMap;
 
   w.key("bodies");

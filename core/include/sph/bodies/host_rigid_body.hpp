@@ -24,8 +24,10 @@ struct HostRigidBody {
 };
 
 /// The body at t = 0: lowest axis point initial_gap_m above the bed surface z_surface, at
-/// rest in its scene motion (release() gives it its velocity).
-HostRigidBody make_host_rigid_body(const BodyParams& params, double z_surface);
+/// rest in its scene motion (release() gives it its velocity). `share`: the part of the body
+/// computed (1, or 1/2 and 1/4 for a body cut by symmetry planes, sph/physics/symmetry.hpp): its
+/// mass and inertia are that share of the whole body's, its centre of mass the whole body's.
+HostRigidBody make_host_rigid_body(const BodyParams& params, double z_surface, double share = 1.0);
 
 /// Sets the scene motion and the initial velocities, with the motion's constraints applied
 /// (vertical: no horizontal velocity, no rotation; fixed: none at all).

@@ -63,9 +63,14 @@ class EngineCore {
   /// particles (the walls' action on the rest is minus that).
   void set_loads(const double* body_sums, const Vec3<double>& wall_particle_sum);
   Vec3<double> wall_force() const { return wall_force_; }
-  /// Every body's state and loads (Engine::body_diagnostics).
+  /// Every body's state and loads (Engine::body_diagnostics), the whole body's in a symmetric
+  /// domain (domain.symmetry: the computed share's loads as the whole body's, symmetry.hpp).
   std::vector<BodyDiagnostics> body_diagnostics() const;
+  /// The mirror planes of the scene (none: count() == 0).
+  const MirrorPlanes<double>& mirror_planes() const { return planes_; }
   bool bodies_are_sane() const;
+  /// A body's diagnostics with its loads as the whole body's (unchanged without symmetry).
+  BodyDiagnostics whole_body(BodyDiagnostics d) const;
   /// The watchdog's report (watchdog.hpp) at the current step: names the first bad body, else the
   /// lowest-id bad particle of `owned` (this engine's particles). A subdomain passes its domain's
   /// agreement (`agree`: every subdomain's scan to the one report they all throw); alone, nullptr.
@@ -96,6 +101,8 @@ class EngineCore {
   static void require_same_decomposition(const EngineState& state, bool decomposed);
   /// Step, time, dt, the accumulated energy terms, the bodies (their energy, momentum and
   /// speed) and the impulses; `max_speed2` is the particles' and grows to cover the bodies'.
+  /// In a symmetric domain every sum is the whole domain's (energies times 1, 2 or 4, vectors
+  /// by symmetry.hpp's rules): `d` comes with the engine's sums over its computed part.
   void add_diagnostics(StepDiagnostics& d, double max_speed2) const;
 
  private:
@@ -107,6 +114,7 @@ class EngineCore {
   std::vector<HostRigidBody> bodies_;
   Vec3<double> wall_force_, wall_impulse_, gravity_impulse_;
   double soil_mass_ = 0;
+  MirrorPlanes<double> planes_;
   EnergyBudget accumulated_;  // the accumulated terms only
   PairTermWork viscous_work_, artificial_stress_work_;
 };

@@ -11,6 +11,7 @@
 #include "sph/physics/kernels.hpp"
 #include "sph/physics/material.hpp"
 #include "sph/physics/rigid_body.hpp"
+#include "sph/physics/symmetry.hpp"
 
 namespace sph {
 
@@ -54,9 +55,14 @@ struct InitialStateParams {
   double settling_damping_per_s = 200.0;  ///< velocity damping rate during settling
 };
 
+/// Mirror planes through the bed centre (sph/physics/symmetry.hpp): none; half: x = Lx/2, the
+/// part x > Lx/2 computed; quarter: also y = Ly/2, the part x > Lx/2, y > Ly/2.
+enum class DomainSymmetry { none, half, quarter };
+
 struct DomainParams {
   std::array<double, 3> bed_size_m = {0.6, 0.6, 0.35};  ///< soil bed, x y z; bed surface at z = size_z
   int wall_layers = 0;                    ///< 0: ceil(2h / dp) (fills the kernel support)
+  DomainSymmetry symmetry = DomainSymmetry::none;
 };
 
 enum class BodyShape {
@@ -112,6 +118,10 @@ struct Scene {
 
 /// Material constants derived from the scene (G, K, a_phi, k_c, a_psi).
 DruckerPragerMaterial<double> derived_material(const Scene& scene);
+
+/// The mirror planes of domain.symmetry (sph/physics/symmetry.hpp): x = Lx/2, and y = Ly/2 for
+/// a quarter; none for symmetry none.
+MirrorPlanes<double> mirror_planes(const Scene& scene);
 /// K0 resolved from the rule.
 double resolved_k0(const Scene& scene);
 /// The watchdog's speed bound (m/s): run.runaway_speed_m_s, or for 0, 100 times the signal speed
@@ -128,5 +138,6 @@ const char* to_string(NeighbourSearch);
 const char* to_string(K0Rule);
 const char* to_string(BodyShape);
 const char* to_string(BodyMotion);
+const char* to_string(DomainSymmetry);
 
 }  // namespace sph

@@ -22,6 +22,7 @@ template <> const std::vector<NeighbourSearch>& enum_values<NeighbourSearch>();
 template <> const std::vector<K0Rule>& enum_values<K0Rule>();
 template <> const std::vector<BodyShape>& enum_values<BodyShape>();
 template <> const std::vector<BodyMotion>& enum_values<BodyMotion>();
+template <> const std::vector<DomainSymmetry>& enum_values<DomainSymmetry>();
 
 /// The value named `text` exactly (case-sensitive), or nullopt.
 template <class E>

@@ -32,6 +32,9 @@
 // the domain, the domain migrates particles and rebuilds the ghosts at each neighbour-list build
 // and refreshes the ghosts before each pass. Without a domain (the default) owned == all
 // particles and the engine does exactly what it did before the hooks existed.
+//
+// Symmetry planes (scene domain.symmetry): the engine makes its own domain, a MirrorDomain
+// (mirror_domain.hpp), whose ghosts are the mirror images of the particles near the planes.
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +51,8 @@
 #include "sph/scene/scene.hpp"
 
 namespace sph::reference {
+
+class MirrorDomain;
 
 struct CpuEngineOptions {
   int threads = 0;                    ///< 0: OpenMP default
@@ -114,6 +119,8 @@ class CpuEngine final : public Engine {
   static double bytes_per_particle(double smoothing_length_ratio, double skin_ratio = 0.3);
 
   const ParticleSet& particles() const { return p_; }   ///< owned particles, then ghosts
+  /// The symmetry planes' domain (a scene with domain.symmetry), else nullptr.
+  const MirrorDomain* mirror_domain() const { return mirror_.get(); }
   const std::vector<HostRigidBody>& bodies() const { return core_.bodies(); }
   std::size_t neighbour_list_builds() const { return list_builds_; }
 
@@ -182,6 +189,8 @@ class CpuEngine final : public Engine {
 
   Scene scene_;
   CpuEngineOptions options_;
+  std::unique_ptr<MirrorDomain> mirror_;  // options_.domain with symmetry planes
+  bool decomposed_ = false;               // a subdomain of an MPI run (options.domain given)
   ParticleSet p_;
   EngineCore core_;
   DruckerPragerModel::Parameters<double> material_;
