@@ -1,0 +1,1 @@
+"""Tools for the benchmark results (benchmarks/results/): track_results.py."""
