@@ -1,7 +1,8 @@
 # sph_solver: the CUDA engine. Without a CUDA compiler a stub is built so that the program
 # links and `--engine gpu` explains why it cannot run.
 if(SPH_CUDA_AVAILABLE)
-  add_library(sph_solver STATIC src/gpu_engine.cu src/gpu_engine_state.cu src/gpu_engine_domain.cu)
+  add_library(sph_solver STATIC src/gpu_engine.cu src/gpu_engine_state.cu src/gpu_engine_domain.cu
+    src/gpu_engine_mirror.cu)
   set_target_properties(sph_solver PROPERTIES CUDA_STANDARD 17 CUDA_STANDARD_REQUIRED ON
     CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
   target_compile_options(sph_solver PRIVATE

@@ -20,6 +20,9 @@
 // Decomposed run (GpuEngineOptions::domain, gpu_domain.hpp, gpu_engine_domain.cu): every sort
 // first redistributes the particles over the subdomains, the ghosts are refreshed before each
 // pass, and the step's sums and maxima are reduced over the subdomains.
+//
+// Symmetry planes (scene domain.symmetry, gpu_engine_mirror.cu): every sort rebuilds the mirror
+// ghosts on the device, and they are refreshed before each pass, all on the device.
 #include "gpu_engine_t.cuh"
 
 #include <filesystem>
@@ -64,6 +67,10 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   search_radius_ = 2.0 * h_ + options_.skin_ratio * dp_;
   cell_size_ = search_radius_ / options_.cells_per_search_radius;
   const double runaway_speed = core_.runaway_speed();
+  planes_ = mirror_planes(scene_);
+  if (decomposed() && mirrored())
+    throw std::invalid_argument(std::string("GPU engine: domain.symmetry ") + to_string(scene_.domain.symmetry) +
+                                " cannot run decomposed over MPI ranks; run it with sph run");
   if (decomposed() && options_.whole_run == nullptr)
     throw std::invalid_argument("GPU engine: a subdomain engine needs the whole run's particles (whole_run)");
   // Body-frame offsets, body reach and soil mass are properties of the whole run's particles.
@@ -221,6 +228,7 @@ void GpuEngineT<Real>::sort_particles(double step_displacement) {
   sort_timer_.start();
   ++phases_.sorts;
   if (decomposed()) redistribute();
+  if (mirrored()) rebuild_mirror_ghosts();
   const int big = 0x7FFFFFFF;
   const int init[6] = {big, big, big, -big, -big, -big};
   SPH_CUDA_CHECK(cudaMemcpy(box_.get(), init, sizeof init, cudaMemcpyHostToDevice));
@@ -255,6 +263,7 @@ void GpuEngineT<Real>::sort_particles(double step_displacement) {
   sorted_key_buffer_ = k.Current() == keys_[0].get() ? 0 : 1;
   const std::uint32_t* order = v.Current();
   if (decomposed()) locate_halo(order, v.Alternate());
+  if (mirrored()) locate_mirror_ghosts(order, v.Alternate());
   const unsigned g = blocks_for(n_, 256);
   // R (in stress_b/c) is recomputed by pass A before pass B reads it, but it shares the
   // 4-vectors with the stress, so all of them travel.

@@ -22,14 +22,21 @@ const Real4<Real>* as_device_layout(const std::vector<std::array<Real, 4>>& v) {
 }  // namespace
 
 template <class Real>
-void GpuEngineT<Real>::ensure_capacity(std::size_t n) {
+void GpuEngineT<Real>::ensure_capacity(std::size_t n, bool keep_contents) {
   if (n <= position_mass_.size()) return;
-  const std::size_t capacity = n + n / 4 + 64;  // room for the slab's particle count to wander
-  for (auto [name, buffer] : fields4()) buffer->allocate(capacity, name);
+  const std::size_t capacity = n + n / 4 + 64;  // room for the slab's (or ghosts') count to wander
+  auto grow = [&](auto& buffer, const char* name) {
+    using Buffer = std::remove_reference_t<decltype(buffer)>;
+    Buffer bigger(capacity, name);
+    if (keep_contents && n_ > 0)
+      SPH_CUDA_CHECK(cudaMemcpy(bigger.get(), buffer.get(), n_ * sizeof(*buffer.get()), cudaMemcpyDeviceToDevice));
+    buffer.swap(bigger);
+  };
+  for (auto [name, buffer] : fields4()) grow(*buffer, name);
   scratch4_.allocate(capacity, "sort scratch");
   scratch_u32_.allocate(capacity, "sort scratch");
-  tag_.allocate(capacity, "tags");
-  id_.allocate(capacity, "ids");
+  grow(tag_, "tags");
+  grow(id_, "ids");
   for (int k = 0; k < 2; ++k) {
     keys_[k].allocate(capacity, "sort keys");
     order_[k].allocate(capacity, "sort values");
@@ -102,6 +109,7 @@ void GpuEngineT<Real>::locate_halo(const std::uint32_t* order, std::uint32_t* sp
 
 template <class Real>
 void GpuEngineT<Real>::refresh_ghosts(HaloStage stage) {
+  if (mirrored()) refresh_mirror_ghosts(stage);
   if (!decomposed()) return;
   // Pass A reads a neighbour's position, mass, velocity and density; pass B also its stress and
   // R (and c_s, which it computes from the density).

@@ -76,6 +76,20 @@ void GpuEngineT<Real>::save_particles(StateRecord& r) {
     r.set_array("cell_key", u);
     r.set_array("id", owned.id);
     for (int a = 0; a < 3; ++a) r.set_integer(std::string("cell_dims_") + "xyz"[a], dims_[a]);
+    if (mirrored()) {
+      // The mirror ghosts (their tags say which they are) and where each one's source sits.
+      r.set_integer("owned_count", static_cast<std::int64_t>(owned_));
+      std::vector<std::uint32_t> source_at(mirror_ghosts_), ghost_at(mirror_ghosts_);
+      std::vector<MirrorMask> masks(mirror_ghosts_);
+      if (mirror_ghosts_ > 0) {
+        mirror_source_at_.download(source_at.data(), mirror_ghosts_);
+        mirror_ghost_at_.download(ghost_at.data(), mirror_ghosts_);
+        mirror_mask_.download(masks.data(), mirror_ghosts_);
+      }
+      r.set_array("mirror_source_at", source_at);
+      r.set_array("mirror_ghost_at", ghost_at);
+      r.set_array("mirror_mask", masks);
+    }
     return;
   }
   std::vector<Real4<Real>> h(n_);
@@ -96,7 +110,23 @@ void GpuEngineT<Real>::restore_state(const EngineState& s) {
   // A subdomain's part of the gathered record (the domain takes its own state from it).
   const StateRecord local = decomposed() ? options_.domain->scatter_state(s.data) : StateRecord{};
   const StateRecord& r = decomposed() ? local : s.data;
-  const std::size_t n = decomposed() ? static_cast<std::size_t>(r.integer("owned_count")) : n_;
+  // With symmetry planes the saved count of ghosts is the saving engine's.
+  const std::size_t n = decomposed() ? static_cast<std::size_t>(r.integer("owned_count"))
+                        : mirrored() ? r.rows_of("position_mass")
+                                     : n_;
+  const std::size_t owned = decomposed() || mirrored() ? static_cast<std::size_t>(r.integer("owned_count")) : n;
+  if (owned > n) throw std::runtime_error("cannot restore the engine state from " + r.source + ": owned_count > particles");
+  std::vector<std::uint32_t> mirror_source_at, mirror_ghost_at;
+  std::vector<MirrorMask> mirror_masks;
+  if (mirrored()) {
+    mirror_source_at = r.array<std::uint32_t>("mirror_source_at", n - owned);
+    mirror_ghost_at = r.array<std::uint32_t>("mirror_ghost_at", n - owned);
+    mirror_masks = r.array<MirrorMask>("mirror_mask", n - owned);
+    for (std::size_t g = 0; g < n - owned; ++g)
+      if (mirror_source_at[g] >= n || mirror_ghost_at[g] >= n || mirror_masks[g] == 0 || mirror_masks[g] > kMirrorXY)
+        throw std::runtime_error("cannot restore the engine state from " + r.source + ": mirror ghost " +
+                                 std::to_string(g) + " has no valid source, place or plane");
+  }
   if (r.real("option_skin_ratio") != options_.skin_ratio ||
       r.integer("option_cells_per_search_radius") != options_.cells_per_search_radius ||
       r.integer("option_sort_by_octant") != (options_.sort_by_octant ? 1 : 0) ||
@@ -131,6 +161,25 @@ void GpuEngineT<Real>::restore_state(const EngineState& s) {
     if (cells > (0x7FFFFFF0u >> octant_bits())) throw std::runtime_error(r.source + ": too many cells");
     for (std::uint32_t k : keys)
       if ((k >> octant_bits()) >= cells) throw std::runtime_error(r.source + ": a cell key lies outside the grid");
+    if (mirrored()) {
+      std::size_t ghosts = 0;
+      for (std::uint32_t t : tags) ghosts += tag_is_ghost(t) ? 1 : 0;
+      if (ghosts != n - owned)
+        throw std::runtime_error("cannot restore the engine state from " + r.source + ": " + std::to_string(ghosts) +
+                                 " particles tagged as mirror ghosts, owned_count says " + std::to_string(n - owned));
+      ensure_capacity(n);
+      n_ = n;
+      owned_ = owned;
+      mirror_ghosts_ = n - owned;
+      auto place = [](DeviceBuffer<std::uint32_t>& d, const std::vector<std::uint32_t>& h, const char* what) {
+        if (d.size() < h.size()) d.allocate(h.size() + h.size() / 4 + 64, what);
+        if (!h.empty()) d.upload(h);
+      };
+      place(mirror_source_at_, mirror_source_at, "mirror source positions");
+      place(mirror_ghost_at_, mirror_ghost_at, "mirror ghost positions");
+      if (mirror_mask_.size() < mirror_masks.size()) mirror_mask_.allocate(mirror_masks.size() + 64, "mirror planes");
+      if (!mirror_masks.empty()) mirror_mask_.upload(mirror_masks);
+    }
   } else {
     for (std::uint32_t& t : tags) t = with_ghost_flag(t, false);
     ensure_capacity(n);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <type_traits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "device_buffer.cuh"
 #include "device_views.cuh"
 #include "gpu_kernels.cuh"
+#include "mirror_kernels.cuh"
 #include "sph/bodies/host_rigid_body.hpp"
 #include "sph/run/engine_core.hpp"
 #include "sph/run/engine_state.hpp"
@@ -101,7 +103,8 @@ class GpuEngineT final : public GpuEngine {
   double time() const override { return core_.time(); }
   std::int64_t step_count() const override { return core_.step(); }
   /// All particles of the run: with a domain, those of every subdomain (ghosts not counted).
-  std::size_t particle_count() const override { return decomposed() ? global_count_ : n_; }
+  /// With symmetry planes, the particles computed (their mirror ghosts not counted).
+  std::size_t particle_count() const override { return decomposed() ? global_count_ : owned_; }
   std::string name() const override { return "gpu"; }
   std::string precision() const override { return sizeof(Real) == 4 ? "float32" : "float64"; }
   std::string device_description() const override { return gpu_description(options_.device); }
@@ -149,8 +152,25 @@ class GpuEngineT final : public GpuEngine {
   void locate_halo(const std::uint32_t* order, std::uint32_t* spare);
   /// The owners' fields that the coming pass reads, copied into the ghosts.
   void refresh_ghosts(HaloStage stage);
-  /// Per-particle device buffers for at least n particles (contents not kept).
-  void ensure_capacity(std::size_t n);
+  /// Per-particle device buffers for at least n particles (contents kept with keep_contents: the
+  /// first n_ particles' fields, tags and ids; the sort's buffers never).
+  void ensure_capacity(std::size_t n, bool keep_contents = false);
+
+  // ---- Symmetry planes (scene domain.symmetry, mirror_kernels.cuh; gpu_engine_mirror.cu).
+  // Without planes none of these is called. ----
+  bool mirrored() const { return planes_.count() > 0; }
+  /// At a sort, before the cell keys: drops the ghosts, folds back the soil that crossed a
+  /// plane, appends a mirror ghost of every owned particle within the search radius of a plane
+  /// (across x, across y, across both), each group in the current order (n_ changes).
+  void rebuild_mirror_ghosts();
+  /// After the radix sort: where each ghost and its source now sit.
+  void locate_mirror_ghosts(const std::uint32_t* order, std::uint32_t* spare);
+  /// Before a pass: the ghosts the images of their sources' fields that the pass reads.
+  void refresh_mirror_ghosts(HaloStage stage);
+  /// Writes, at out[base ..), the indices i < n_ (ascending) of the owned particles (ghosts =
+  /// false) or of the owned particles within the search radius of every plane of `mask`; returns
+  /// their count. `out` grows as needed, keeping out[0 .. base).
+  std::size_t mirror_select(MirrorMask mask, bool ghosts, DeviceBuffer<std::uint32_t>& out, std::size_t base);
   /// The step maxima and sums of a pass B over every subdomain.
   void reduce_momentum_scalars();
   /// The particle arrays of save_state (owned ones only when decomposed) and their inverse.
@@ -206,6 +226,14 @@ class GpuEngineT final : public GpuEngine {
   DeviceBuffer<std::uint32_t> halo_send_at_, ghost_at_;  ///< sorted positions of sent particles, of ghosts
   DeviceBuffer<Real4<Real>> halo_records_;
   std::vector<Real4<Real>> halo_sent_host_, halo_received_host_;
+  // Symmetry planes: ghost g mirrors the particle mirror_source_[g] (index before the sort)
+  // across mirror_mask_[g]; after the sort it sits at mirror_ghost_at_[g], its source at
+  // mirror_source_at_[g].
+  MirrorPlanes<double> planes_;
+  std::size_t mirror_ghosts_ = 0;
+  DeviceBuffer<std::uint32_t> mirror_flags_, mirror_offsets_, mirror_source_, mirror_source_at_, mirror_ghost_at_;
+  DeviceBuffer<MirrorMask> mirror_mask_;
+  DeviceBuffer<unsigned char> mirror_scan_temp_;
 };
 
 
