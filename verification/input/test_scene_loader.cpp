@@ -404,6 +404,35 @@ TEST(SceneCrossField, PadsOfALander) {
   expect_single(with("  - name: footpad\n", lander_and_pad), "bodies[1].position_xy_m", "overlaps bodies[0] 'footpad'");
 }
 
+// domain.symmetry (issue 16 item 1): the planes through the bed centre fall between particles,
+// and a body must be symmetric about them and stay so.
+TEST(SceneCrossField, SymmetryPlanes) {
+  const std::string quarter = with("  bed_size_m: [0.25, 0.25, 0.12]\n", "  bed_size_m: [0.25, 0.25, 0.12]\n  symmetry: quarter\n");
+  const Scene q = load_scene_from_string(quarter, "t");
+  EXPECT_EQ(q.domain.symmetry, DomainSymmetry::quarter);
+  EXPECT_EQ(load_scene_from_string(kMinimal, "t").domain.symmetry, DomainSymmetry::none);
+  expect_single(with("symmetry: quarter", "symmetry: eighth", quarter), "domain.symmetry", "none | half | quarter");
+  expect_single(with("[0.25, 0.25, 0.12]", "[0.25, 0.255, 0.12]", quarter), "domain.bed_size_m[1]",
+                "51 particle spacings, an odd number");
+  // half: only x is cut, so an odd count along y is fine.
+  EXPECT_NO_THROW(load_scene_from_string(with("[0.25, 0.25, 0.12]", "[0.25, 0.255, 0.12]",
+                                              with("symmetry: quarter", "symmetry: half", quarter)),
+                                         "t"));
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    position_xy_m: [0.125, 0.1]\n", quarter),
+                "bodies[0].position_xy_m", "at y = 0.1 is off the mirror plane of domain.symmetry quarter; allowed: y = 0.125");
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    motion: free\n", quarter), "bodies[0].motion",
+                "motion: free may leave the symmetry");
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    motion: prescribed\n    velocity_m_s: [0.1, 0, -1]\n",
+                     quarter),
+                "bodies[0].velocity_m_s", "a horizontal velocity breaks the symmetry");
+  // Four pads on a square map onto themselves; a third pad off the x axis has no image across y.
+  const std::string square = "  - name: footpad\n    pad_offsets_m: [[-0.06, -0.06], [0.06, -0.06], [-0.06, 0.06], [0.06, 0.06]]\n";
+  EXPECT_NO_THROW(load_scene_from_string(with("  - name: footpad\n", square, quarter), "t"));
+  expect_single(with("  - name: footpad\n", "  - name: footpad\n    pad_offsets_m: [[-0.06, 0.0], [0.06, 0.0], [0.0, 0.07]]\n",
+                     quarter),
+                "bodies[0].pad_offsets_m[2]", "has no mirror image across the y plane");
+}
+
 TEST(SceneCrossField, BedAtLeastFourSpacings) {
   expect_single(with("[0.25, 0.25, 0.12]", "[0.25, 0.015, 0.12]", with("  - name: footpad\n", "  []\n")),
                 "domain.bed_size_m[1]", "allowed: 0.02 (4 * particle_spacing_m) <= bed_size_m <= 100");

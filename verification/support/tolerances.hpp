@@ -157,6 +157,15 @@ constexpr double kMomentumRoundOff = 1e-10;
 /// and six below the second.
 constexpr double kRankCountRoundOff = 1e-10;
 
+/// A half or quarter domain (domain.symmetry) against the full one, CPU engine (double): the
+/// computed particles sum the same pair terms as the full run's particles beyond the planes, the
+/// ghosts' terms in the ghosts' order rather than the mirrored particles', and the full run is
+/// symmetric only to the round-off of its lattice (2 x0 - x is not bitwise the mirrored
+/// coordinate): as kRankCountRoundOff, ~3e-15 a step growing through the nonlinear update.
+/// Measured (test_symmetry): 1e-15 on the tiny footpad over 4 ms. A ghost with a stale or
+/// unreflected stress moves the result by percent (the shear stress at the plane reverses).
+constexpr double kMirrorRoundOff = kRankCountRoundOff;
+
 /// The same in float32 on the GPU: per particle, 170 pair terms of magnitude ~ sigma dp^2
 /// (~25 mN) sum to a net force of ~ m g (~1.5 mN), so rounding of the sum is ~ 4 N x 1.2e-7 x
 /// sqrt(170) ~ 6e-6 N; over 5000 soil particles (random: x 70) and 150 steps (x 12) against a
@@ -225,6 +234,7 @@ using sph::verification::tol::kPWaveSpeed;
 using sph::verification::tol::kMomentumRoundOff;
 using sph::verification::tol::kMomentumRoundOffFloat;
 using sph::verification::tol::kRankCountRoundOff;
+using sph::verification::tol::kMirrorRoundOff;
 using sph::verification::tol::kGpuComparisonSteps;
 using sph::verification::tol::gpu_field_tolerance;
 using sph::verification::tol::kGpuImpactDuration;
