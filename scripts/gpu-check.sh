@@ -5,7 +5,7 @@
 # Writes logs and results under $OUT (default ./gpu-out). Prints a short table last.
 # Environment: SPH_COMMIT (the commit, for copies without .git), BENCH_FILTER (benchmark regex),
 # SANITIZERS=0 / SANITIZER_TOOLS="memcheck racecheck", HEADLINE_SECONDS=N (the paper's headline
-# case through `sph run` for N seconds of wall time).
+# case through `sph run` for N seconds of wall time; HEADLINE_SCENE another scene file).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-$PWD/gpu-out}
@@ -68,7 +68,7 @@ log "benchmarks:"; grep -hE "BM_" "$OUT/bench_gpu_engine.txt" "$OUT/bench_gpu_ke
 # HEADLINE_SECONDS of wall time; the progress lines give the projected time for its 0.15 s.
 if [[ "${HEADLINE_SECONDS:-0}" -gt 0 ]]; then
   rm -rf /tmp/sph-headline
-  timeout -s INT "${HEADLINE_SECONDS}" ./build-gpu/app/sph run data/scenes/paper/footpad-case2-v4-m1.5.yaml \
+  timeout -s INT "${HEADLINE_SECONDS}" ./build-gpu/app/sph run "${HEADLINE_SCENE:-data/scenes/paper/footpad-case2-v4-m1.5.yaml}" \
     -o /tmp/sph-headline --engine gpu > "$OUT/headline.log" 2>&1
   log "headline case: $(grep -E '^sph: [0-9]+ particles' "$OUT/headline.log")"
   log "headline progress: $(grep -E '^t = ' "$OUT/headline.log" | tail -1)"

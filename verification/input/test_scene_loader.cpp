@@ -49,7 +49,7 @@ TEST(SceneShipped, EveryShippedSceneLoads) {
       ++n;
     }
   }
-  EXPECT_EQ(n, 16u);  // 7 paper cases + hemisphere, 4 small, 4 tiny
+  EXPECT_EQ(n, 17u);  // 7 paper cases + case 2 in a quarter domain + hemisphere, 4 small, 4 tiny
 }
 
 TEST(SceneShipped, PaperCasesAreTable3) {
