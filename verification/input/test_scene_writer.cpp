@@ -97,7 +97,7 @@ std::vector<fs::path> shipped_scenes() {
 
 TEST(SceneResolved, EveryShippedSceneRoundTrips) {
   const auto files = shipped_scenes();
-  EXPECT_EQ(files.size(), 16u);  // 7 paper cases + hemisphere, 4 small, 4 tiny
+  EXPECT_EQ(files.size(), 17u);  // 7 paper cases, case 2 in a quarter domain, hemisphere, 4 small, 4 tiny
   for (const fs::path& p : files) {
     SCOPED_TRACE(p.string());
     expect_round_trip(load_scene(p.string()));
