@@ -92,6 +92,30 @@ BENCHMARK(BM_GpuStepFootpadPaperSize)
     ->Arg(1)->Arg(11)->Arg(2)->Arg(12)->Arg(3)->Arg(13)->Arg(101)->Arg(102)->Arg(1101)->Arg(1102)->Arg(1103)->Arg(1112)
     ->Unit(benchmark::kMillisecond)->Iterations(25)->UseRealTime();  // fixed: one engine per strategy
 
+/// Issue 16 item 3: the paper-size step without the artificial stress (epsilon = 0), with the
+/// kernels specialised for it (argument 1: no R loaded, no F^n) and with the general ones
+/// (argument 0: R = 0 loaded and tested per pair), the default strategy.
+void BM_GpuStepPaperSizeWithoutArtificialStress(benchmark::State& state) {
+  sph::Scene scene = footpad_scene(0.002, 0.6, 0.6, 0.35);
+  scene.numerics.artificial_stress_epsilon = 0.0;
+  sph::solver::GpuEngineOptions options;
+  options.specialise_terms = state.range(0) == 1;
+  run_steps(state, scene, paper_size_particles(scene), options);
+}
+BENCHMARK(BM_GpuStepPaperSizeWithoutArtificialStress)
+    ->ArgName("specialised")->Arg(0)->Arg(1)
+    ->Unit(benchmark::kMillisecond)->Iterations(25)->UseRealTime();
+
+/// Issue 16 item 1: the paper-size footpad in a quarter domain (domain.symmetry: quarter), the
+/// default strategy: a quarter of the particles plus the mirror ghosts; particle_steps_per_s
+/// counts the computed particles (times 4 for the whole domain's equivalent).
+void BM_GpuStepPaperSizeQuarterDomain(benchmark::State& state) {
+  sph::Scene scene = footpad_scene(0.002, 0.6, 0.6, 0.35);
+  scene.domain.symmetry = sph::DomainSymmetry::quarter;
+  run_steps(state, scene, sph::generate_particles(scene), sph::solver::GpuEngineOptions{});
+}
+BENCHMARK(BM_GpuStepPaperSizeQuarterDomain)->Unit(benchmark::kMillisecond)->Iterations(50)->UseRealTime();
+
 void BM_GpuStepFootpadSmall(benchmark::State& state) {
   const auto precision = state.range(0) == 32 ? sph::solver::GpuPrecision::float32 : sph::solver::GpuPrecision::float64;
   const sph::Scene scene = footpad_scene(0.004, 0.2, 0.2, 0.08);

@@ -18,9 +18,9 @@ namespace {
 inline bool is_kind(std::uint8_t k, ParticleKind kind) { return k == static_cast<std::uint8_t>(kind); }
 
 template <class F>
-void with_run_formulation(const Scene& scene, double h, F&& f) {
-  with_formulation(scene.numerics.kernel, scene.material.constitutive_model, scene.numerics.boundary_treatment, h,
-                   std::forward<F>(f));
+void with_run_formulation(const Scene& scene, bool specialise, double h, F&& f) {
+  with_formulation(scene.numerics.kernel, scene.material.constitutive_model, scene.numerics.boundary_treatment,
+                   formulation_terms(scene, specialise), h, std::forward<F>(f));
 }
 
 }  // namespace
@@ -36,7 +36,7 @@ void CpuEngine::pass_velocity_gradient(double dt) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
     records[i] = {{p_.x[i], p_.y[i], p_.z[i]}, {p_.vx[i], p_.vy[i], p_.vz[i]}, p_.mass[i], p_.density[i]};
-  with_run_formulation(scene_, h_, [&](auto form) {
+  with_run_formulation(scene_, options_.specialise_terms, h_, [&](auto form) {
     using Form = decltype(form);
     using Boundary = typename Form::Boundary;
     using Model = typename Form::Model;
@@ -70,7 +70,7 @@ void CpuEngine::pass_velocity_gradient(double dt) {
         out[0] += p_.mass[i] / p_.density[i] * u.plastic_work_density;
       }
       if (!stress_is_finite(stress) || !density_is_sane(rho_new)) out[1] += 1.0;
-      const Sym3<double> r = artificial_stress(stress, rho_new, eps_as);
+      const Sym3<double> r = Form::artificial_stress ? artificial_stress(stress, rho_new, eps_as) : Sym3<double>{};
       rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
     }
     });
@@ -89,8 +89,9 @@ void CpuEngine::pass_momentum() {
   const double sound_speed = core_.sound_speed();  // one c_s for every pair (SPEC 1; engine_core.hpp)
   // P and Q of the viscous and the artificial-stress terms (pair_term_work.hpp)
   double totals[4] = {0, 0, 0, 0};
-  with_run_formulation(scene_, h_, [&](auto form) {
-    using Boundary = typename decltype(form)::Boundary;
+  with_run_formulation(scene_, options_.specialise_terms, h_, [&](auto form) {
+    using Form = decltype(form);
+    using Boundary = typename Form::Boundary;
     const auto& kernel = form.kernel;
     const double support2 = kernel.support_radius() * kernel.support_radius();
     MomentumParameters<double> prm{};
@@ -135,9 +136,9 @@ void CpuEngine::pass_momentum() {
         const double r = std::sqrt(r2);
         const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
         // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
-        const double w = ri.tensile || rj.tensile ? kernel.value(r) : 0.0;
-        const MomentumPair<double> pair =
-            momentum_pair(ri.point, Boundary::presented(side_i, ri.point, rj.point, side_j), rj.mass, w, grad_w, prm);
+        const double w = Form::artificial_stress && (ri.tensile || rj.tensile) ? kernel.value(r) : 0.0;
+        const MomentumPair<double> pair = momentum_pair<double, Form::artificial_stress>(
+            ri.point, Boundary::presented(side_i, ri.point, rj.point, side_j), rj.mass, w, grad_w, prm);
         acc += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, rj.mass);
         viscous += pair.viscous_acceleration;
         artificial += pair.artificial_stress_acceleration;

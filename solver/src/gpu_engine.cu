@@ -47,7 +47,7 @@ template <class Real>
 template <class F>
 void GpuEngineT<Real>::with_device_formulation(F&& f) const {
   with_formulation(scene_.numerics.kernel, scene_.material.constitutive_model, scene_.numerics.boundary_treatment,
-                   static_cast<Real>(h_), std::forward<F>(f));
+                   formulation_terms(scene_, options_.specialise_terms), static_cast<Real>(h_), std::forward<F>(f));
 }
 
 template <class Real>

@@ -195,10 +195,15 @@ __device__ inline double finish_strain_rate(const ParticleView<Real>& p, std::ui
     p.acceleration_strain[i].w += u.plastic_strain_increment;
     plastic_work = static_cast<double>(mass / rho) * static_cast<double>(u.plastic_work_density);
   }
-  const Sym3<Real> r = artificial_stress(stress, rho_new, artificial_stress_epsilon);
   p.stress_a[i] = {stress.xx, stress.yy, stress.zz, stress.xy};
-  p.stress_b[i] = {stress.yz, stress.xz, r.xx, r.yy};
-  p.stress_c[i] = {r.zz, r.xy, r.yz, r.xz};
+  if constexpr (Form::artificial_stress) {
+    const Sym3<Real> r = artificial_stress(stress, rho_new, artificial_stress_epsilon);
+    p.stress_b[i] = {stress.yz, stress.xz, r.xx, r.yy};
+    p.stress_c[i] = {r.zz, r.xy, r.yz, r.xz};
+  } else {
+    (void)artificial_stress_epsilon;
+    p.stress_b[i] = {stress.yz, stress.xz, Real(0), Real(0)};  // R stays 0 (stress_c: 0 from the start)
+  }
   return plastic_work;
 }
 
@@ -298,19 +303,25 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
 // Pass B: momentum (Eq. 16) -> a^{n+1}; body force and torque (Eqs. 27-28, 30-31); maxima
 // of |a| and of the soil speed after the coming kick, for the next time step.
 
-template <class Real>
+/// Without the artificial stress (Form::artificial_stress false) R is neither loaded nor tested.
+template <class Form, class Real>
 __device__ inline MomentumPoint<Real> load_point(const ParticleView<Real>& p, std::uint32_t k, const Real4<Real>& x,
                                                  Real sound_speed, bool& tensile) {
   const Real4<Real> v = p.velocity_density[k];
-  const Real4<Real> a = p.stress_a[k], b = p.stress_b[k], c = p.stress_c[k];
+  const Real4<Real> a = p.stress_a[k], b = p.stress_b[k];
   MomentumPoint<Real> m;
   m.position = {x.x, x.y, x.z};
   m.velocity = {v.x, v.y, v.z};
   m.density = v.w;
   m.sound_speed = sound_speed;  // one c_s for every pair (SPEC 1; engine_core.hpp)
   m.stress = stress_of<Real>(a, b);
-  m.artificial_stress = artificial_stress_of<Real>(b, c);
-  tensile = b.z != Real(0) || b.w != Real(0) || c.x != Real(0) || c.y != Real(0) || c.z != Real(0) || c.w != Real(0);
+  if constexpr (Form::artificial_stress) {
+    const Real4<Real> c = p.stress_c[k];
+    m.artificial_stress = artificial_stress_of<Real>(b, c);
+    tensile = b.z != Real(0) || b.w != Real(0) || c.x != Real(0) || c.y != Real(0) || c.z != Real(0) || c.w != Real(0);
+  } else {
+    tensile = false;
+  }
   return m;
 }
 
@@ -325,7 +336,7 @@ struct MomentumTarget {
   bool tensile;
 };
 
-template <class Real>
+template <class Form, class Real>
 __device__ inline MomentumTarget<Real> load_target(const ParticleView<Real>& p, std::uint32_t i, Real sound_speed) {
   MomentumTarget<Real> t;
   t.index = i;
@@ -333,7 +344,7 @@ __device__ inline MomentumTarget<Real> load_target(const ParticleView<Real>& p, 
   t.kind = tag_kind(tag);
   t.body = tag_body(tag);
   t.position_mass = p.position_mass[i];
-  t.point = load_point(p, i, t.position_mass, sound_speed, t.tensile);
+  t.point = load_point<Form>(p, i, t.position_mass, sound_speed, t.tensile);
   return t;
 }
 
@@ -365,14 +376,15 @@ __device__ inline void add_momentum_pair(const ParticleView<Real>& p, const Mome
   const Vec3<Real> x_ij{t.position_mass.x - xj.x, t.position_mass.y - xj.y, t.position_mass.z - xj.z};
   const Real r = math::sqrt(norm2(x_ij));
   bool tensile_j = false;
-  const MomentumPoint<Real> pj = load_point(p, j, xj, sound_speed, tensile_j);
+  const MomentumPoint<Real> pj = load_point<Form>(p, j, xj, sound_speed, tensile_j);
   const Vec3<Real> grad_w = form.kernel.gradient_factor(r) * x_ij;
   // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
-  const Real w = t.tensile || tensile_j ? form.kernel.value(r) : Real(0);
+  const Real w = Form::artificial_stress && (t.tensile || tensile_j) ? form.kernel.value(r) : Real(0);
   const PairSide side_i{t.kind, t.body};
   const PairSide side_j = side_of(p, j);  // a load the compiler drops where the treatment ignores it
   const MomentumPair<Real> pair =
-      momentum_pair(t.point, Boundary::presented(side_i, t.point, pj, side_j), xj.w, w, grad_w, prm);
+      momentum_pair<Real, Form::artificial_stress>(t.point, Boundary::presented(side_i, t.point, pj, side_j), xj.w, w,
+                                                   grad_w, prm);
   sums.acceleration += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, xj.w);
   sums.viscous += pair.viscous_acceleration;
   sums.artificial_stress += pair.artificial_stress_acceleration;
@@ -485,7 +497,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel(ParticleView<Real> p, 
   t.kind = kWall;
   const bool valid = i < p.n && !tag_is_ghost(p.tag[i]);  // a ghost's owner computes its a
   if (valid) {
-    t = load_target(p, i, sound_speed);
+    t = load_target<Form>(p, i, sound_speed);
     if (t.kind != kWall || walls) {
       const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
       MomentumSums<Real> sums;
@@ -519,7 +531,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
   for (unsigned k = 0; k < 32; ++k) {
     const std::uint32_t i = warp_first + k;
     if (i >= p.n) break;  // uniform over the warp
-    const MomentumTarget<Real> t = load_target(p, i, sound_speed);
+    const MomentumTarget<Real> t = load_target<Form>(p, i, sound_speed);
     if ((t.kind == kWall && !walls) || tag_is_ghost(p.tag[i])) continue;
     MomentumSums<Real> part;
     for_each_neighbour_on_warp(
@@ -538,7 +550,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
   t.kind = kWall;
   const bool valid = i < p.n && !tag_is_ghost(p.tag[i]);  // a ghost's owner computes its a
   if (valid) {
-    t = load_target(p, i, sound_speed);
+    t = load_target<Form>(p, i, sound_speed);
     if (t.kind != kWall || walls) {
       shares = finish_momentum(p, t, mine, gravity, half_dt, max_speed2, scalars);
     } else {

@@ -122,6 +122,20 @@ TEST(GpuVsCpu, EveryBoundaryTreatmentAndConstitutiveModelAgreesToo) {
     }
 }
 
+// Issue 16 item 3: without the artificial stress (epsilon = 0) the GPU's specialised kernels (no
+// R loaded, no F^n) against the CPU engine, and the GPU's general kernels too.
+TEST(GpuVsCpu, KernelsWithoutTheArtificialStressAgreeToo) {
+  SPH_SKIP_WITHOUT_GPU();
+  sph::Scene scene = comparison_scene();
+  scene.numerics.artificial_stress_epsilon = 0.0;
+  for (bool specialise : {true, false}) {
+    SCOPED_TRACE(specialise ? "specialised kernels" : "general kernels");
+    sph::solver::GpuEngineOptions options;
+    options.specialise_terms = specialise;
+    compare_fields_after_first_steps(options, scene);
+  }
+}
+
 TEST(GpuVsCpu, OctantSortAndSmallerCellsAgreeToo) {
   SPH_SKIP_WITHOUT_GPU();
   for (int cells : {2, 3}) {

@@ -21,6 +21,7 @@
 #include "sph/run/engine_state.hpp"
 #include "sph/run/progress.hpp"
 #include "sph/run/run_group.hpp"
+#include "sph/run/stop_criteria.hpp"
 #include "sph/run/watchdog.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "run_outputs.hpp"
@@ -115,13 +116,19 @@ std::string interrupted_message(const Engine& engine, double settle, const std::
   return m.str();
 }
 
-/// Why the run stops before its next step, if it does: its end time or run.max_steps.
-bool reached_an_end(const Scene& scene, const Engine& engine, double end_run_time, run_records::StopRecord& stop) {
+/// Why the run stops before its next step, if it does: its end time, run.stop_when (`early`:
+/// the criteria fired, stop_criteria.hpp) or run.max_steps.
+bool reached_an_end(const Scene& scene, const Engine& engine, double end_run_time, bool early,
+                    const StopCriteria::State& criteria, run_records::StopRecord& stop) {
   const double settle = scene.initial_state.settling_duration_s;
   // Every step ends exactly at the end of its phase when it would pass it (Engine::step), so
   // the end time is reached, not passed.
   if (engine.time() >= end_run_time) {
     stop = {"end_time", "the run reached its end time, run.end_time_s = " + format_seconds(scene.run.end_time_s)};
+    return true;
+  }
+  if (early) {
+    stop = {criteria.reason, criteria.detail};
     return true;
   }
   if (scene.run.max_steps > 0 && engine.step_count() >= scene.run.max_steps) {
@@ -155,6 +162,10 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
   Trackers tr;
   tr.extremes.resize(scene.bodies.size());
   tr.scene_file = absolute_scene_file(scene.source_path);
+  // run.stop_when: its state travels with the trackers (checkpoints), so a continued run stops at
+  // the same step.
+  const StopCriteria criteria(scene);
+  tr.stop = criteria.initial_state();
   std::string last_checkpoint;
   std::int64_t last_checkpoint_step = -1;
   double last_checkpoint_wall = 0;
@@ -234,7 +245,12 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
     const double checkpoint_wall = scene.run.checkpoint_every_wall_seconds;
     const std::int64_t session_first_step = engine.step_count();
     StopRecord stop;
-    while (!reached_an_end(scene, engine, end_run_time, stop)) {
+    // Decomposed: rank 0's criteria decide for all (every rank's diagnostics are the global ones).
+    auto stopped_early = [&] {
+      if (!criteria.active()) return false;
+      return group == nullptr ? tr.stop.fired : group->gather(tr.stop.fired ? 1 : 0)[0] != 0;
+    };
+    while (!reached_an_end(scene, engine, end_run_time, stopped_early(), tr.stop, stop)) {
       // Decomposed: a request on any rank stops every rank after the same step.
       const bool stop_now = group == nullptr ? g_stop_requested.load() : group->any(g_stop_requested);
       if (stop_now) {
@@ -268,7 +284,9 @@ RunResult run_simulation(const Scene& scene, const ParticleCounts& counts, Engin
       engine.step(tr.released ? end_run_time : settle);  // throws SimulationUnstable at a bad step, before any output
       if (tr.released) {
         ++tr.impact_steps;
-        track_extremes(tr, engine.body_diagnostics(), engine.time() - settle, z_surface);
+        const std::vector<BodyDiagnostics> bodies = engine.body_diagnostics();
+        track_extremes(tr, bodies, engine.time() - settle, z_surface);
+        criteria.update(tr.stop, bodies, engine.time() - settle, engine.step_count());
       }
       const std::int64_t s = engine.step_count();
       if (s % ts_every == 0) {

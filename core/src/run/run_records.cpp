@@ -39,6 +39,7 @@ StateRecord to_record(const Trackers& t) {
   r.set_array("body_extremes", x.data(), nb, 5);
   r.set_text("body_extremes_columns",
              "peak_axial_force_n, peak_axial_force_time_s, max_depth_m, max_depth_time_s, initial_lowest_z_m");
+  StopCriteria::save(t.stop, r);
   return r;
 }
 
@@ -123,6 +124,7 @@ Trackers trackers_from(const StateRecord& r, std::size_t bodies) {
   t.extremes.resize(bodies);
   for (std::size_t b = 0; b < bodies; ++b)
     t.extremes[b] = {x[5 * b], x[5 * b + 1], x[5 * b + 2], x[5 * b + 3], x[5 * b + 4]};
+  t.stop = StopCriteria::restore(r, bodies);
   return t;
 }
 

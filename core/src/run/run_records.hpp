@@ -12,6 +12,7 @@
 #include "sph/particles/generate.hpp"
 #include "sph/run/engine.hpp"
 #include "sph/run/engine_state.hpp"
+#include "sph/run/stop_criteria.hpp"
 #include "sph/scene/scene.hpp"
 
 namespace sph::run_records {
@@ -36,6 +37,7 @@ struct Trackers {
   std::vector<std::int64_t> restarts;      ///< steps the run was continued from
   std::int64_t snapshot_count = 0, timeseries_rows = 0;
   std::string scene_file;                  ///< the scene file the run was started from
+  StopCriteria::State stop;                ///< the early stop's windows and maxima (run.stop_when)
 };
 
 StateRecord to_record(const Trackers& t);
@@ -61,7 +63,7 @@ std::vector<io::TimeSeriesColumn> timeseries_columns(const Scene& scene);
 
 /// What ended a completed run, for summary.json and the printed result.
 struct StopRecord {
-  std::string reason;  ///< "end_time" or "max_steps" (docs/OUTPUTS.md lists every reason)
+  std::string reason;  ///< "end_time", "max_steps", "at_rest", "free_flight" or "at_rest_and_free_flight" (docs/OUTPUTS.md)
   std::string detail;  ///< one sentence with the numbers
 };
 

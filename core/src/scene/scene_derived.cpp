@@ -42,6 +42,13 @@ double resolved_k0(const Scene& scene) {
   return 1.0 - std::sin(deg_to_rad(scene.material.friction_angle_deg));
 }
 
+FormulationTerms formulation_terms(const Scene& scene, bool specialise) {
+  FormulationTerms t;
+  t.artificial_stress = scene.numerics.artificial_stress_epsilon > 0;
+  t.specialise = specialise;
+  return t;
+}
+
 MirrorPlanes<double> mirror_planes(const Scene& scene) {
   MirrorPlanes<double> p;
   p.x = scene.domain.symmetry != DomainSymmetry::none;

@@ -230,6 +230,23 @@ class Reader {
     fail(key, "expected auto or an integer, got " + describe(v));
   }
 
+  /// true or false (the YAML 1.2 core schema's words; yes/no/on/off and quoted text are refused:
+  /// PyYAML and yaml-cpp read those differently).
+  void boolean(const YAML::Node& v, const std::string& key, bool& out) {
+    if (v.IsScalar() && !is_quoted(v)) {
+      const std::string& s = v.Scalar();
+      if (s == "true" || s == "True" || s == "TRUE") {
+        out = true;
+        return;
+      }
+      if (s == "false" || s == "False" || s == "FALSE") {
+        out = false;
+        return;
+      }
+    }
+    fail(key, "expected true or false, got " + describe(v));
+  }
+
   template <std::size_t N>
   void numbers(const YAML::Node& v, const std::string& key, std::array<double, N>& out) {
     static const char* const axes[] = {"x", "y", "z"};
@@ -299,6 +316,9 @@ class Reader {
   }
   Field integer_field(const char* n, int& out, const Bound& b) {
     return {n, false, [this, &out, b](const YAML::Node& v, const std::string& k) { integer(v, k, out, b); }};
+  }
+  Field bool_field(const char* n, bool& out) {
+    return {n, false, [this, &out](const YAML::Node& v, const std::string& k) { boolean(v, k, out); }};
   }
   template <class E>
   Field enum_field(const char* n, E& out) {
@@ -421,7 +441,14 @@ void read_run(Reader& r, const YAML::Node& node, const std::string& path, RunPar
            r.integer_field("checkpoint_every_steps", p.checkpoint_every_steps, kCheckpointEverySteps),
            r.num("checkpoint_every_wall_seconds", p.checkpoint_every_wall_seconds),
            r.integer_field("checkpoints_kept", p.checkpoints_kept, kCheckpointsKept),
-           r.num("runaway_speed_m_s", p.runaway_speed_m_s)});
+           r.num("runaway_speed_m_s", p.runaway_speed_m_s),
+           r.block("stop_when", false, [&](const YAML::Node& v, const std::string& k) {
+             StopWhenParams& w = p.stop_when;
+             r.visit(v, k, {r.bool_field("at_rest", w.at_rest), r.bool_field("free_flight", w.free_flight),
+                            r.num("window_s", w.window_s), r.num("rest_speed_m_s", w.rest_speed_m_s),
+                            r.num("rest_force_ratio", w.rest_force_ratio),
+                            r.num("flight_force_ratio", w.flight_force_ratio)});
+           })});
 }
 
 /// Root map. Bodies are read after the domain regardless of their order in the file,

@@ -205,6 +205,25 @@ void check_layers(Checker& c, const std::string& key, int layers, const Scene& s
   }
 }
 
+// run.stop_when (data/scenes/README.md; sph/run/stop_criteria.hpp). The force thresholds are
+// fractions of the weight, below 1: a free-flying body's net force points down (|F| < W), a
+// resting one is carried by the soil (0 < F_z < 2 W).
+constexpr Bound kStopWindow = left_open(0, 100);
+constexpr Bound kRestSpeed = left_open(0, 1000);
+constexpr Bound kStopForceRatio = left_open(0, 1);
+
+void check_stop_when(Checker& c, const Scene& s) {
+  const StopWhenParams& w = s.run.stop_when;
+  c.range("run.stop_when.window_s", w.window_s, kStopWindow);
+  c.range("run.stop_when.rest_speed_m_s", w.rest_speed_m_s, kRestSpeed);
+  c.range("run.stop_when.rest_force_ratio", w.rest_force_ratio, kStopForceRatio);
+  c.range("run.stop_when.flight_force_ratio", w.flight_force_ratio, kStopForceRatio);
+  if (w.enabled() && c.ok("run.stop_when") && c.ok("numerics.gravity_m_s2") && !(s.numerics.gravity_m_s2 > 0))
+    c.fail("run.stop_when", std::string("at_rest and free_flight compare each body's force with its weight "
+                                        "(mass_kg * gravity_m_s2), so they need numerics.gravity_m_s2 > 0; got ") +
+                                format_number(s.numerics.gravity_m_s2) + " (set at_rest and free_flight false)");
+}
+
 void check_fields(Checker& c, const Scene& s) {
   if (c.ok("name") && !valid_name(s.name))
     c.fail("name", "'" + s.name + "' is not a valid name; allowed: one or more of A-Z a-z 0-9 . _ -");
@@ -255,6 +274,7 @@ void check_fields(Checker& c, const Scene& s) {
   c.range("run.checkpoint_every_wall_seconds", r.checkpoint_every_wall_seconds, kCheckpointEveryWall);
   c.range("run.checkpoints_kept", r.checkpoints_kept, kCheckpointsKept);
   c.range("run.runaway_speed_m_s", r.runaway_speed_m_s, kRunawaySpeed, " (0: automatic)");
+  check_stop_when(c, s);
 }
 
 std::string body_key(std::size_t i, const std::string& leaf) { return "bodies[" + std::to_string(i) + "]." + leaf; }

@@ -48,6 +48,7 @@ class Writer {
   void num(const char* k, double v) { key(k), out << yaml_double(v); }
   void integer(const char* k, int v) { key(k), out << std::to_string(v); }
   void text(const char* k, const char* v) { key(k), out << v; }
+  void boolean(const char* k, bool v) { key(k), out << (v ? "true" : "false"); }
   void name(const char* k, const std::string& v) {
     key(k);
     if (needs_quotes(v)) out << YAML::DoubleQuoted;
@@ -170,6 +171,16 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.num("runaway_speed_m_s", r.runaway_speed_m_s);
   if (r.runaway_speed_m_s == 0)
     w.out << YAML::Comment("resolves to " + scene_rules::format_approx(resolved_runaway_speed(s)) + " m/s");
+  const StopWhenParams& sw = r.stop_when;
+  w.key("stop_when");
+  w.out << YAML::BeginMap;
+  w.boolean("at_rest", sw.at_rest);
+  w.boolean("free_flight", sw.free_flight);
+  w.num("window_s", sw.window_s);
+  w.num("rest_speed_m_s", sw.rest_speed_m_s);
+  w.num("rest_force_ratio", sw.rest_force_ratio);
+  w.num("flight_force_ratio", sw.flight_force_ratio);
+  w.out << YAML::EndMap;
   w.out << YAML::EndMap;
 
   w.out << YAML::EndMap;

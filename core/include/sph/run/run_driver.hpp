@@ -5,7 +5,7 @@
 //
 // Checkpoints (io/checkpoint_writer.hpp) hold the engine's state (Engine::save_state) and the
 // driver's trackers (peak axial force, maximum depth, energy references and error, dt range,
-// rows and snapshots written so far, wall time), so that a run continued from one writes the
+// rows and snapshots written so far, wall time, the early stop's windows: stop_criteria.hpp), so that a run continued from one writes the
 // same time series, snapshots and summary.json as the run that was never stopped (bit for bit
 // on the CPU engine). One is written after the initial outputs (step 0), every
 // run.checkpoint_every_steps steps and every run.checkpoint_every_wall_seconds of wall time,
@@ -62,8 +62,10 @@ struct RunResult {
   bool completed = false;           ///< status == completed
   RunStatus status = RunStatus::failed;
   std::string message;              ///< why it failed or stopped
-  /// What ended the run, one word (docs/OUTPUTS.md): end_time, max_steps (completed runs, also
-  /// summary.json stop_reason), interrupted, watchdog, failed, directory_lost; "" if refused.
+  /// What ended the run, one word (docs/OUTPUTS.md): end_time, max_steps, at_rest, free_flight,
+  /// at_rest_and_free_flight (completed runs, also summary.json stop_reason; the last three from
+  /// run.stop_when, sph/run/stop_criteria.hpp), interrupted, watchdog, failed, directory_lost; ""
+  /// if refused.
   std::string stop_reason;
   std::string checkpoint;           ///< the last checkpoint written or resumed from ("" if none)
   nlohmann::json summary;           ///< what summary.json holds (on success)

@@ -88,6 +88,19 @@ struct BodyParams {
   std::vector<std::array<double, 2>> pad_offsets_m = {{0.0, 0.0}};
 };
 
+/// run.stop_when: an early stop before end_time_s (data/scenes/README.md; the rules in
+/// sph/run/stop_criteria.hpp). Off by default. Only bodies of motion vertical or free count;
+/// the weight W = mass_kg * gravity_m_s2 is the whole body's (with symmetry planes too).
+struct StopWhenParams {
+  bool at_rest = false;                   ///< stop once every counted body is at rest in the soil
+  bool free_flight = false;               ///< stop once every counted body is in free flight after a rebound
+  double window_s = 0.005;                ///< how long a body's condition must hold, without a break (s)
+  double rest_speed_m_s = 0.005;          ///< at rest: speed below this (m/s)
+  double rest_force_ratio = 0.1;          ///< at rest: |F_z - W| / W below this
+  double flight_force_ratio = 0.1;        ///< free flight: |F| / W below this (and v_z > 0)
+  bool enabled() const { return at_rest || free_flight; }
+};
+
 struct RunParams {
   double end_time_s = 0.15;               ///< physical time after settling
   int timeseries_every_steps = 10;
@@ -98,6 +111,7 @@ struct RunParams {
   double checkpoint_every_wall_seconds = 600.0;  ///< a checkpoint every so many wall seconds; 0: none by time
   int checkpoints_kept = 2;               ///< the newest K checkpoints are kept
   double runaway_speed_m_s = 0.0;         ///< watchdog speed bound; 0: 100 (c_s + fastest initial body speed)
+  StopWhenParams stop_when;               ///< early stop (off by default)
 };
 
 struct Scene {
@@ -118,6 +132,10 @@ struct Scene {
 
 /// Material constants derived from the scene (G, K, a_phi, k_c, a_psi).
 DruckerPragerMaterial<double> derived_material(const Scene& scene);
+
+/// The terms of the run's formulation (formulation.hpp): the artificial stress with
+/// numerics.artificial_stress_epsilon > 0; `specialise` false keeps the general passes.
+FormulationTerms formulation_terms(const Scene& scene, bool specialise = true);
 
 /// The mirror planes of domain.symmetry (sph/physics/symmetry.hpp): x = Lx/2, and y = Ly/2 for
 /// a quarter; none for symmetry none.

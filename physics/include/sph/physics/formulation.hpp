@@ -23,12 +23,24 @@ enum class ConstitutiveModel : std::uint8_t {
   drucker_prager,  ///< constitutive/drucker_prager_model.hpp
 };
 
-template <class KernelT, class ModelT, class BoundaryT>
+/// ArtificialStress: whether the run has the artificial stress (Eqs. 19-20) at all
+/// (numerics.artificial_stress_epsilon > 0), fixed at compile time (issue 16 item 3): without it
+/// pass A computes no R and pass B neither loads R nor computes F^n.
+template <class KernelT, class ModelT, class BoundaryT, bool ArtificialStress = true>
 struct Formulation {
   using Kernel = KernelT;
   using Model = ModelT;
   using Boundary = BoundaryT;
+  static constexpr bool artificial_stress = ArtificialStress;
   Kernel kernel;
+};
+
+/// The terms a scene switches off, chosen once per run (issue 16 item 3). `specialise` false
+/// keeps the general instantiation (every term compiled in, the zero ones computed as zero): the
+/// reference a specialisation is measured and tested against.
+struct FormulationTerms {
+  bool artificial_stress = true;
+  bool specialise = true;
 };
 
 template <class F>
@@ -47,14 +59,18 @@ decltype(auto) with_constitutive_model(ConstitutiveModel m, F&& f) {
   }
 }
 
-/// Calls f(Formulation<...>{kernel}) for the run's kernel (smoothing length h), model and
-/// boundary treatment.
+/// Calls f(Formulation<...>{kernel}) for the run's kernel (smoothing length h), model,
+/// boundary treatment and terms.
 template <class T, class F>
-decltype(auto) with_formulation(KernelKind kernel, ConstitutiveModel model, BoundaryTreatment boundary, T h, F&& f) {
-  return with_kernel(kernel, h, [&](auto k) -> decltype(auto) {
-    return with_constitutive_model(model, [&](auto m) -> decltype(auto) {
-      return with_boundary_treatment(boundary, [&](auto b) -> decltype(auto) {
-        return f(Formulation<decltype(k), decltype(m), decltype(b)>{k});
+void with_formulation(KernelKind kernel, ConstitutiveModel model, BoundaryTreatment boundary, FormulationTerms terms,
+                      T h, F&& f) {
+  with_kernel(kernel, h, [&](auto k) {
+    with_constitutive_model(model, [&](auto m) {
+      with_boundary_treatment(boundary, [&](auto b) {
+        if (terms.artificial_stress || !terms.specialise)
+          f(Formulation<decltype(k), decltype(m), decltype(b), true>{k});
+        else
+          f(Formulation<decltype(k), decltype(m), decltype(b), false>{k});
       });
     });
   });

@@ -44,14 +44,15 @@ struct MomentumPair {
   Vec3<T> acceleration;        ///< contribution to dv_i/dt
   Vec3<T> viscous_acceleration;           ///< its artificial-viscosity part, -m_j Pi_ij gradW
   Vec3<T> artificial_stress_acceleration; ///< its artificial-stress part, m_j F^n (R_i + R_j) gradW
-  T viscous_power;             ///< v_i . a_visc = -m_j Pi_ij v_i . gradW
-  T artificial_stress_power;   ///< v_i . a_as = m_j F^n v_i . (R_i + R_j) gradW
+  T viscous_power = T(0);           ///< v_i . a_visc = -m_j Pi_ij v_i . gradW
+  T artificial_stress_power = T(0); ///< v_i . a_as = m_j F^n v_i . (R_i + R_j) gradW
 };
 
 /// Momentum equation (16):
 ///   dv_i/dt += m_j [ (sigma_i + sigma_j)/(rho_i rho_j) - Pi_ij I + F_ij^n (R_i + R_j) ] . gradW.
 /// The bracket is symmetric in (i, j) and gradW antisymmetric, so m_i a_ij = -m_j a_ji exactly.
-template <class T>
+/// ArtificialStress = false (a run with epsilon = 0, formulation.hpp): the R term is not computed.
+template <class T, bool ArtificialStress = true>
 SPH_HD MomentumPair<T> momentum_pair(const MomentumPoint<T>& pi, const MomentumPoint<T>& pj, T m_j, T w_r,
                                      Vec3<T> grad_w, const MomentumParameters<T>& prm) {
   const Vec3<T> x_ij = pi.position - pj.position;
@@ -60,17 +61,21 @@ SPH_HD MomentumPair<T> momentum_pair(const MomentumPoint<T>& pi, const MomentumP
                                            T(0.5) * (pi.sound_speed + pj.sound_speed),
                                            T(0.5) * (pi.density + pj.density), prm.viscosity_alpha,
                                            prm.viscosity_beta);
-  const T fn = artificial_stress_factor(w_r, prm.inv_w_dp, prm.artificial_stress_exponent);
   const T inv_rho_ij = T(1) / (pi.density * pj.density);
-  const Sym3<T> bracket = inv_rho_ij * (pi.stress + pj.stress) + Sym3<T>::identity(-viscosity) +
-                          fn * (pi.artificial_stress + pj.artificial_stress);
+  Sym3<T> bracket = inv_rho_ij * (pi.stress + pj.stress) + Sym3<T>::identity(-viscosity);
   MomentumPair<T> out;
+  if constexpr (ArtificialStress) {
+    const T fn = artificial_stress_factor(w_r, prm.inv_w_dp, prm.artificial_stress_exponent);
+    bracket = bracket + fn * (pi.artificial_stress + pj.artificial_stress);
+    out.artificial_stress_acceleration = (m_j * fn) * mul(pi.artificial_stress + pj.artificial_stress, grad_w);
+    out.artificial_stress_power =
+        m_j * fn * dot(pi.velocity, mul(pi.artificial_stress + pj.artificial_stress, grad_w));
+  } else {
+    (void)w_r;
+  }
   out.acceleration = m_j * mul(bracket, grad_w);
   out.viscous_acceleration = (-m_j * viscosity) * grad_w;
-  out.artificial_stress_acceleration = (m_j * fn) * mul(pi.artificial_stress + pj.artificial_stress, grad_w);
   out.viscous_power = -m_j * viscosity * dot(pi.velocity, grad_w);
-  out.artificial_stress_power =
-      m_j * fn * dot(pi.velocity, mul(pi.artificial_stress + pj.artificial_stress, grad_w));
   return out;
 }
 

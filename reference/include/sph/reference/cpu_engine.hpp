@@ -59,6 +59,7 @@ struct CpuEngineOptions {
   double skin_ratio = 0.3;            ///< Verlet skin in dp
   bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
   bool sort_particles = true;         ///< reorder particles by cell at each list rebuild
+  bool specialise_terms = true;       ///< passes for the scene's terms only (GpuEngineOptions::specialise_terms)
   /// Run as one subdomain of a decomposed bed (not owned; must outlive the engine). nullptr: alone.
   CpuDomain* domain = nullptr;
 };

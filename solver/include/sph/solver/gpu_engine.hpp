@@ -44,6 +44,9 @@ struct GpuEngineOptions {
   /// cells of half that size (about 58 % of the candidates), 3 scans 343 cells of a third (47 %;
   /// the fastest measured, solver/PERFORMANCE.md run 5).
   int cells_per_search_radius = 3;
+  /// Kernels instantiated for the terms the scene uses (formulation.hpp FormulationTerms: no
+  /// artificial stress with epsilon = 0); false: the general kernels (benchmarks, tests).
+  bool specialise_terms = true;
   /// Run as one subdomain of a decomposed bed (gpu_domain.hpp; not owned, must outlive the
   /// engine); the engine is then built on this subdomain's particles and `whole_run` must point
   /// at every particle of the run (the body-frame table and the soil mass come from it; only
