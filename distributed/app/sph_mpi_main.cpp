@@ -291,6 +291,15 @@ int restart(sph::distributed::MpiSession& mpi, sph::distributed::MpiRunGroup& gr
   return execute(mpi, group, a, scene, dir, directory.get(), &checkpoint);
 }
 
+/// Symmetry planes (domain.symmetry) are the engines' own subdomain of one process; the slabs
+/// of sph-mpi do not mirror: refused before anything is written.
+void refuse_symmetry(const sph::Scene& scene, const std::string& file) {
+  if (scene.domain.symmetry == sph::DomainSymmetry::none) return;
+  throw std::runtime_error(file + ": domain.symmetry: " + sph::to_string(scene.domain.symmetry) +
+                           ": the mirror planes run in one process; allowed with sph-mpi: none (run this scene "
+                           "with sph run)");
+}
+
 int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   sph::distributed::MpiRunGroup group(MPI_COMM_WORLD);
   const bool root = mpi.rank() == 0;
@@ -322,6 +331,7 @@ int run(sph::distributed::MpiSession& mpi, const Arguments& a) {
   std::string message;
   try {
     scene = sph::load_scene(a.scene_path);
+    refuse_symmetry(scene, a.scene_path);
     check_host_memory(scene, mpi, a.engine == "gpu", sph::solver::gpu_precision_from_option(a.precision));
     if (a.engine == "gpu") check_gpu_memory(scene, mpi, sph::solver::gpu_precision_from_option(a.precision));
   } catch (const sph::SceneError& e) {

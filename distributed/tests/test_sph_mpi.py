@@ -299,6 +299,18 @@ class SphMpi(unittest.TestCase):
         ids, _ = read_particles(snapshot_files(two)[0])
         self.assertEqual(len(ids), s["particles"]["total"])
 
+    def symmetric_scene(self):
+        """The test scene with domain.symmetry: quarter (which sph-mpi refuses)."""
+        path = os.path.join(self.tmp, "quarter.yaml")
+        with open(SCENE) as f:
+            text = f.read()
+        marker = "  bed_size_m:"
+        assert marker in text, "the test scene has a domain.bed_size_m line"
+        line_end = text.index("\n", text.index(marker))
+        with open(path, "w") as f:
+            f.write(text[:line_end + 1] + "  symmetry: quarter\n" + text[line_end + 1:])
+        return path
+
     def test_bad_input_ends_every_rank_with_status_2_and_one_message(self):
         existing = self.np2  # not empty: refused as an output directory
         cases = {
@@ -312,11 +324,12 @@ class SphMpi(unittest.TestCase):
             "precision": ["run", SCENE, "-o", os.path.join(self.tmp, "bad3"), "--precision", "float16"],
             "restart": ["run", "--restart", self.np2],
             "restart -o": ["run", "--restart", self.np2, "-o", os.path.join(self.tmp, "bad4")],
+            "symmetry": ["run", self.symmetric_scene(), "-o", os.path.join(self.tmp, "bad4")],
         }
         expected = {"broken scene": "did you mean 'poisson_ratio'", "missing file": "no-such.yaml", "existing -o": "not empty",
                     "engine": "allowed: cpu, gpu", "gpu": "has no usable GPU", "restart": "the run has completed",
                     "cpu float32": "computes in float64 only", "precision": "float16",
-                    "restart -o": "-o is not allowed"}
+                    "restart -o": "-o is not allowed", "symmetry": "allowed with sph-mpi: none"}
         if gpu_present():
             del cases["gpu"]  # a GPU machine runs sph-mpi --engine gpu instead (scripts/gpu-check.sh)
         for what, args in cases.items():
