@@ -17,3 +17,8 @@ set_tests_properties(cli_precision PROPERTIES LABELS verification TIMEOUT 600)
 add_test(NAME cli_faults COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_cli.py $<TARGET_FILE:sph>
          ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_faults PROPERTIES LABELS verification TIMEOUT 900)
+# Issue 16 item 2: run.stop_when: a tiny impact stopped in free flight with the peak force and
+# maximum depth of the full run, a kill and restart inside the window, settling that never stops.
+add_test(NAME cli_stop_when COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stop_when_cli.py
+         $<TARGET_FILE:sph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_stop_when PROPERTIES LABELS verification TIMEOUT 600)

@@ -5,3 +5,5 @@ target_include_directories(test_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(test_io PRIVATE ${HDF5_C_LIBRARIES})
 # The rules both engines share around their passes (sph/run/engine_core.hpp).
 sph_add_test(test_engine_core LABEL unit SOURCES test_engine_core.cpp LIBS sph_core)
+# The early stop of run.stop_when (sph/run/stop_criteria.hpp) on synthetic histories.
+sph_add_test(test_stop_criteria LABEL unit SOURCES test_stop_criteria.cpp LIBS sph_core)

@@ -445,8 +445,9 @@ void read_run(Reader& r, const YAML::Node& node, const std::string& path, RunPar
            r.block("stop_when", false, [&](const YAML::Node& v, const std::string& k) {
              StopWhenParams& w = p.stop_when;
              r.visit(v, k, {r.bool_field("at_rest", w.at_rest), r.bool_field("free_flight", w.free_flight),
-                            r.num("window_s", w.window_s), r.num("rest_speed_m_s", w.rest_speed_m_s),
+                            r.num("rest_window_s", w.rest_window_s), r.num("rest_speed_m_s", w.rest_speed_m_s),
                             r.num("rest_force_ratio", w.rest_force_ratio),
+                            r.num("flight_window_s", w.flight_window_s),
                             r.num("flight_force_ratio", w.flight_force_ratio)});
            })});
 }

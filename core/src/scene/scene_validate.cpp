@@ -214,9 +214,10 @@ constexpr Bound kStopForceRatio = left_open(0, 1);
 
 void check_stop_when(Checker& c, const Scene& s) {
   const StopWhenParams& w = s.run.stop_when;
-  c.range("run.stop_when.window_s", w.window_s, kStopWindow);
+  c.range("run.stop_when.rest_window_s", w.rest_window_s, kStopWindow);
   c.range("run.stop_when.rest_speed_m_s", w.rest_speed_m_s, kRestSpeed);
   c.range("run.stop_when.rest_force_ratio", w.rest_force_ratio, kStopForceRatio);
+  c.range("run.stop_when.flight_window_s", w.flight_window_s, kStopWindow);
   c.range("run.stop_when.flight_force_ratio", w.flight_force_ratio, kStopForceRatio);
   if (w.enabled() && c.ok("run.stop_when") && c.ok("numerics.gravity_m_s2") && !(s.numerics.gravity_m_s2 > 0))
     c.fail("run.stop_when", std::string("at_rest and free_flight compare each body's force with its weight "

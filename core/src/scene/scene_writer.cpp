@@ -176,9 +176,10 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.out << YAML::BeginMap;
   w.boolean("at_rest", sw.at_rest);
   w.boolean("free_flight", sw.free_flight);
-  w.num("window_s", sw.window_s);
+  w.num("rest_window_s", sw.rest_window_s);
   w.num("rest_speed_m_s", sw.rest_speed_m_s);
   w.num("rest_force_ratio", sw.rest_force_ratio);
+  w.num("flight_window_s", sw.flight_window_s);
   w.num("flight_force_ratio", sw.flight_force_ratio);
   w.out << YAML::EndMap;
   w.out << YAML::EndMap;

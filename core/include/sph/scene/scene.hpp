@@ -94,9 +94,10 @@ struct BodyParams {
 struct StopWhenParams {
   bool at_rest = false;                   ///< stop once every counted body is at rest in the soil
   bool free_flight = false;               ///< stop once every counted body is in free flight after a rebound
-  double window_s = 0.005;                ///< how long a body's condition must hold, without a break (s)
+  double rest_window_s = 0.02;            ///< at rest: how long it must hold without a break (s)
   double rest_speed_m_s = 0.005;          ///< at rest: speed below this (m/s)
   double rest_force_ratio = 0.1;          ///< at rest: |F_z - W| / W below this
+  double flight_window_s = 0.005;         ///< free flight: how long it must hold without a break (s)
   double flight_force_ratio = 0.1;        ///< free flight: |F| / W below this (and v_z > 0)
   bool enabled() const { return at_rest || free_flight; }
 };
