@@ -4,7 +4,7 @@
 #   bash scripts/gpu-check.sh [quick|full]
 # Writes logs and results under $OUT (default ./gpu-out). Prints a short table last.
 # Environment: SPH_COMMIT (the commit, for copies without .git), BENCH_FILTER (benchmark regex),
-# SANITIZERS=0 / SANITIZER_TOOLS="memcheck racecheck", HEADLINE_SECONDS=N (the paper's headline
+# SANITIZERS=0 / SANITIZER_TOOLS="memcheck racecheck", RANKS=0 (no GPU-rank runs), HEADLINE_SECONDS=N (the paper's headline
 # case through `sph run` for N seconds of wall time; HEADLINE_SCENE another scene file).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -37,7 +37,7 @@ rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.
 rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"
 # GPU ranks (issue 6): sph-mpi --engine gpu, 2 and 3 MPI ranks sharing this GPU, on the tiny
 # footpad (compare the peak axial force and maximum penetration with the one-GPU run above).
-if [[ -x build-gpu/app/sph-mpi ]] && command -v mpirun > /dev/null; then
+if [[ "${RANKS:-1}" == 1 && -x build-gpu/app/sph-mpi ]] && command -v mpirun > /dev/null; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   for np in 2 3; do
     rm -rf /tmp/sph-tiny-np$np && mpirun -np $np ./build-gpu/app/sph-mpi run data/scenes/tiny/footpad-impact.yaml \
