@@ -31,3 +31,6 @@ run:
   end_time_s: 0.15
   timeseries_every_steps: 10
   snapshot_every_steps: 1000
+  stop_when:                 # issue 16: stop once the pad is in free flight after its rebound or at rest
+    free_flight: true
+    at_rest: true
