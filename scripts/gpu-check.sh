@@ -10,7 +10,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-$PWD/gpu-out}
 mkdir -p "$OUT"
-mode=${1:-full}   # quick: skip the CPU-only unit tests
+mode=${1:-full}   # quick: skip the CPU-only unit tests; focus: below
 export PATH=/usr/local/cuda/bin:$PATH
 log() { echo "== $*" | tee -a "$OUT/summary.txt"; }
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.sm,clocks.mem --format=csv > "$OUT/gpu.txt" 2>&1
@@ -21,18 +21,34 @@ log "GPU: $(tail -1 "$OUT/gpu.txt"); commit $(cat "$OUT/commit.txt")"
 t0=$(date +%s)
 source scripts/gpu-build.sh
 sph_gpu_configure build-gpu "$commit" "$OUT/configure.log" || { log "configure FAILED"; tail -30 "$OUT/configure.log"; exit 1; }
-sph_gpu_build build-gpu "$OUT/build.log" || { log "build FAILED"; grep -E "error" "$OUT/build.log" | head -30; exit 1; }
+# focus: only the program, the GPU tests and the engine benchmark are built, and only the GPU
+# tests matching FOCUS_TESTS (a ctest regex, default every GPU test) run; no sanitizers, no ranks.
+if [[ "$mode" == focus ]]; then
+  focus_targets=(sph test_gpu_vs_cpu test_gpu_symmetry bench_gpu_engine)
+  SANITIZERS=0 RANKS=0
+else
+  focus_targets=()
+fi
+sph_gpu_build build-gpu "$OUT/build.log" "${focus_targets[@]}" || { log "build FAILED"; grep -E "error" "$OUT/build.log" | head -30; exit 1; }
 log "build: $(( $(date +%s) - t0 )) s"
 awk "/Compiling entry function/ {f=\$4} /spill stores/ {sp=\$0} /Used [0-9]+ registers/ {print f, \$0, sp}" "$OUT/build.log" \
   | grep -E "velocity_gradient|momentum" | sed -E "s/ptxas info *: //; s/'_ZN3sph6solver[0-9]*//; s/ParticleView.*sm_90'//" > "$OUT/ptxas.txt"
-(cd build-gpu && SPH_REQUIRE_GPU=1 ctest -L "^gpu$" -V > "$OUT/ctest-gpu.log" 2>&1); log "gpu tests: $(grep -E 'tests passed|tests failed' "$OUT/ctest-gpu.log")"
+if [[ "$mode" == focus ]]; then
+  (cd build-gpu && SPH_REQUIRE_GPU=1 ctest -L "^gpu$" -R "${FOCUS_TESTS:-.}" -V > "$OUT/ctest-gpu.log" 2>&1)
+else
+  (cd build-gpu && SPH_REQUIRE_GPU=1 ctest -L "^gpu$" -V > "$OUT/ctest-gpu.log" 2>&1)
+fi
+log "gpu tests: $(grep -E 'tests passed|tests failed' "$OUT/ctest-gpu.log")"
+grep -E "^(half|quarter)|relative L2|peak axial force|bit-identical" "$OUT/ctest-gpu.log" | tee -a "$OUT/summary.txt"
 if [[ "$mode" == full ]]; then
   (cd build-gpu && ctest -L '^unit$' -j 8 > "$OUT/ctest-unit.log" 2>&1); log "unit tests: $(grep -E 'tests passed' "$OUT/ctest-unit.log")"
 fi
 # The program's tests with a GPU part (`--engine gpu`, `--precision`): labelled verification,
 # so not in the two runs above; SPH_REQUIRE_GPU=1 turns a GPU part that skips into a failure.
-(cd build-gpu && SPH_REQUIRE_GPU=1 ctest -R '^cli_(end_to_end|precision)$' -j 2 --output-on-failure > "$OUT/ctest-cli.log" 2>&1)
-log "cli tests with their GPU parts: $(grep -E 'tests passed|tests failed' "$OUT/ctest-cli.log")"
+if [[ "$mode" != focus ]]; then
+  (cd build-gpu && SPH_REQUIRE_GPU=1 ctest -R '^cli_(end_to_end|precision)$' -j 2 --output-on-failure > "$OUT/ctest-cli.log" 2>&1)
+  log "cli tests with their GPU parts: $(grep -E 'tests passed|tests failed' "$OUT/ctest-cli.log")"
+fi
 rm -rf /tmp/sph-tiny && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny --engine gpu -q > "$OUT/run-tiny-gpu.log" 2>&1; log "tiny run (gpu): rc=$? $(grep -E 'peak axial' "$OUT/run-tiny-gpu.log")"
 rm -rf /tmp/sph-tiny-cpu && ./build-gpu/app/sph run data/scenes/tiny/footpad-impact.yaml -o /tmp/sph-tiny-cpu --engine cpu -q > "$OUT/run-tiny-cpu.log" 2>&1; log "tiny run (cpu): $(grep -E 'peak axial' "$OUT/run-tiny-cpu.log")"
 # GPU ranks (issue 6): sph-mpi --engine gpu, 2 and 3 MPI ranks sharing this GPU, on the tiny
