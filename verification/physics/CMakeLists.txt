@@ -3,5 +3,6 @@ sph_add_test(test_physics_unit LABEL unit SOURCES test_compare.cpp test_kernels.
   test_compensated_sum.cpp LIBS sph_physics)
 # The hand-written 3x3 algebra and eigen-decomposition against Eigen (issue 15, item 9).
 sph_add_test(test_against_eigen LABEL unit SOURCES test_against_eigen.cpp LIBS sph_physics Eigen3::Eigen)
-sph_add_test(test_constitutive LABEL verification SOURCES test_drucker_prager.cpp test_rigid_body.cpp LIBS sph_physics)
+sph_add_test(test_constitutive LABEL verification SOURCES test_drucker_prager.cpp test_rigid_body.cpp
+  test_oedometer_cycle.cpp LIBS sph_physics)
 
