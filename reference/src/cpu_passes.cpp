@@ -86,7 +86,7 @@ void CpuEngine::pass_momentum() {
   const std::size_t owned = owned_; // the particles accelerated here
   const double g = scene_.numerics.gravity_m_s2;
   const bool walls = options_.track_wall_reaction;
-  const double sound_speed = core_.sound_speed();  // one c_s for every pair (SPEC 1; engine_core.hpp)
+  const double sound_speed = core_.viscosity_sound_speed();  // one c_s for every pair (SPEC 1; engine_core.hpp)
   // P and Q of the viscous and the artificial-stress terms (pair_term_work.hpp)
   double totals[4] = {0, 0, 0, 0};
   with_run_formulation(scene_, options_.specialise_terms, h_, [&](auto form) {

@@ -313,7 +313,7 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
     auto* pass_b = options_.force_loop == NeighbourLoop::warp_per_particle ? momentum_kernel_warp<Real, Form, kBlock>
                                                                            : momentum_kernel<Real, Form, kBlock>;
     const double runaway = core_.runaway_speed();
-    pass_b<<<blocks_for(n_), kBlock>>>(view(), cell_view(), form, prm, static_cast<Real>(core_.sound_speed()),
+    pass_b<<<blocks_for(n_), kBlock>>>(view(), cell_view(), form, prm, static_cast<Real>(core_.viscosity_sound_speed()),
                                        static_cast<Real>(scene_.numerics.gravity_m_s2), half_dt_next_kick,
                                        static_cast<Real>(runaway * runaway), options_.track_wall_reaction,
                                        poses_.get(), static_cast<int>(body_count), scalars_.get());

@@ -433,6 +433,21 @@ TEST(SceneCrossField, SymmetryPlanes) {
                 "bodies[0].pad_offsets_m[2]", "has no mirror image across the y plane");
 }
 
+// Issue 17 item 2: the viscosity's sound speed and the initial stress are scene choices.
+TEST(SceneCrossField, ViscositySoundSpeedAndInitialStress) {
+  const Scene d = load_scene_from_string(kMinimal, "t");
+  EXPECT_EQ(d.numerics.viscosity_sound_speed, ViscositySoundSpeed::p_wave);
+  EXPECT_EQ(d.initial_state.stress, InitialStress::geostatic);
+  const std::string bar = with("  particle_spacing_m: 0.005\n", "  particle_spacing_m: 0.005\n  viscosity_sound_speed: bar\n");
+  EXPECT_EQ(load_scene_from_string(bar, "t").numerics.viscosity_sound_speed, ViscositySoundSpeed::bar);
+  expect_single(with("viscosity_sound_speed: bar", "viscosity_sound_speed: sonic", bar), "numerics.viscosity_sound_speed",
+                "allowed: p_wave | bar");
+  const std::string zero = with("numerics:\n", "initial_state:\n  stress: zero\n  settling: {duration_s: 0.05}\nnumerics:\n");
+  EXPECT_EQ(load_scene_from_string(zero, "t").initial_state.stress, InitialStress::zero);
+  expect_single(with("  settling: {duration_s: 0.05}\n", "", zero), "initial_state.settling.duration_s",
+                "allowed: duration_s > 0");
+}
+
 TEST(SceneCrossField, BedAtLeastFourSpacings) {
   expect_single(with("[0.25, 0.25, 0.12]", "[0.25, 0.015, 0.12]", with("  - name: footpad\n", "  []\n")),
                 "domain.bed_size_m[1]", "allowed: 0.02 (4 * particle_spacing_m) <= bed_size_m <= 100");

@@ -143,8 +143,9 @@ ParticleSet generate_particles(const Scene& scene) {
   p.reserve(counts.total());
   for_each_bed_particle(l, [&](double x, double y, double z, ParticleKind kind) {
     p.push(x, y, z, mass, rho0, kind);
-    // Geostatic stress (SPEC 1): sigma_zz = -rho0 g (z_surface - z), sigma_xx = sigma_yy = K0 sigma_zz.
-    const double szz = -rho0 * g * (z_surface - z);
+    // Geostatic stress (SPEC 1): sigma_zz = -rho0 g (z_surface - z), sigma_xx = sigma_yy = K0 sigma_zz;
+    // none with initial_state.stress: zero (the bed settles under gravity).
+    const double szz = scene.initial_state.stress == InitialStress::zero ? 0.0 : -rho0 * g * (z_surface - z);
     p.szz.back() = szz;
     p.sxx.back() = k0 * szz;
     p.syy.back() = k0 * szz;

@@ -17,6 +17,9 @@ EngineCore::EngineCore(const Scene& scene)
       force_factor_(scene.numerics.force_time_step_factor),
       settling_damping_per_s_(scene.initial_state.settling_damping_per_s),
       sound_speed_(DruckerPragerModel::wave_speed(derived_material(scene), scene.material.density_kg_m3)),
+      viscosity_sound_speed_(scene.numerics.viscosity_sound_speed == ViscositySoundSpeed::bar
+                                 ? std::sqrt(scene.material.youngs_modulus_pa / scene.material.density_kg_m3)
+                                 : sound_speed_),
       runaway_speed_(resolved_runaway_speed(scene)),
       planes_(sph::mirror_planes(scene)) {
   const double z_surface = bed_surface_z(scene);

@@ -78,6 +78,22 @@ const char* to_string(BodyMotion v) {
   return "?";
 }
 
+const char* to_string(ViscositySoundSpeed v) {
+  switch (v) {
+    case ViscositySoundSpeed::p_wave: return "p_wave";
+    case ViscositySoundSpeed::bar: return "bar";
+  }
+  return "?";
+}
+
+const char* to_string(InitialStress v) {
+  switch (v) {
+    case InitialStress::geostatic: return "geostatic";
+    case InitialStress::zero: return "zero";
+  }
+  return "?";
+}
+
 const char* to_string(DomainSymmetry v) {
   switch (v) {
     case DomainSymmetry::none: return "none";
@@ -139,6 +155,17 @@ const std::vector<BodyMotion>& enum_values<BodyMotion>() {
 template <>
 const std::vector<DomainSymmetry>& enum_values<DomainSymmetry>() {
   static const std::vector<DomainSymmetry> v{DomainSymmetry::none, DomainSymmetry::half, DomainSymmetry::quarter};
+  return v;
+}
+
+template <>
+const std::vector<ViscositySoundSpeed>& enum_values<ViscositySoundSpeed>() {
+  static const std::vector<ViscositySoundSpeed> v{ViscositySoundSpeed::p_wave, ViscositySoundSpeed::bar};
+  return v;
+}
+template <>
+const std::vector<InitialStress>& enum_values<InitialStress>() {
+  static const std::vector<InitialStress> v{InitialStress::geostatic, InitialStress::zero};
   return v;
 }
 

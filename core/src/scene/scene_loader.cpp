@@ -353,12 +353,14 @@ void read_numerics(Reader& r, const YAML::Node& node, const std::string& path, N
                                     r.num("exponent", n.artificial_stress_exponent)});
                    }),
            r.num("gravity_m_s2", n.gravity_m_s2), r.enum_field("neighbour_search", n.neighbour_search),
-           r.enum_field("boundary_treatment", n.boundary_treatment)});
+           r.enum_field("boundary_treatment", n.boundary_treatment),
+           r.enum_field("viscosity_sound_speed", n.viscosity_sound_speed)});
 }
 
 void read_initial_state(Reader& r, const YAML::Node& node, const std::string& path, InitialStateParams& p) {
   r.visit(node, path,
-          {r.block("k0", false, [&](const YAML::Node& v, const std::string& k) { r.k0(v, k, p); }),
+          {r.enum_field("stress", p.stress),
+           r.block("k0", false, [&](const YAML::Node& v, const std::string& k) { r.k0(v, k, p); }),
            r.block("settling", false, [&](const YAML::Node& v, const std::string& k) {
              r.visit(v, k, {r.num("duration_s", p.settling_duration_s), r.num("damping_per_s", p.settling_damping_per_s)});
            })});

@@ -261,6 +261,12 @@ void check_fields(Checker& c, const Scene& s) {
   const InitialStateParams& is = s.initial_state;
   if (is.k0_rule == K0Rule::value) c.range("initial_state.k0", is.k0_value, kK0, ", or jaky, or elastic");
   c.range("initial_state.settling.duration_s", is.settling_duration_s, kSettlingDuration);
+  if (is.stress == InitialStress::zero && c.ok("initial_state.settling.duration_s") && is.settling_duration_s <= 0.0 &&
+      c.ok("initial_state.stress"))
+    c.fail("initial_state.settling.duration_s",
+           "value " + format_number(is.settling_duration_s) +
+               ": initial_state.stress: zero starts the bed without stress, to settle under gravity before the "
+               "impact; allowed: duration_s > 0 (e.g. 0.1), or stress: geostatic");
   c.range("initial_state.settling.damping_per_s", is.settling_damping_per_s, kSettlingDamping);
 
   c.range("domain.bed_size_m", s.domain.bed_size_m, kBedSize);

@@ -130,11 +130,13 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.num("gravity_m_s2", n.gravity_m_s2);
   w.text("neighbour_search", to_string(n.neighbour_search));
   w.text("boundary_treatment", to_string(n.boundary_treatment));
+  w.text("viscosity_sound_speed", to_string(n.viscosity_sound_speed));
   w.out << YAML::EndMap;
 
   w.key("initial_state");
   w.out << YAML::BeginMap;
   const InitialStateParams& is = s.initial_state;
+  w.text("stress", to_string(is.stress));
   if (is.k0_rule == K0Rule::value) {
     w.num("k0", is.k0_value);
   } else {

@@ -8,7 +8,8 @@
 //
 // One name, one meaning: `runaway_speed` is the watchdog's bound (run.runaway_speed_m_s), never
 // a measured speed; `sound_speed` is the model's P-wave speed at the bed's density, the c_s of
-// both the CFL limit and the artificial viscosity (issue 15, item 7).
+// the CFL limit and, by default, of the artificial viscosity (issue 15, item 7), whose c_s is
+// `viscosity_sound_speed` (numerics.viscosity_sound_speed, issue 17 item 2).
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -30,6 +31,9 @@ class EngineCore {
   // ---- Time step (SPEC 1) ----
   /// c_s = sqrt((K + 4G/3) / rho0).
   double sound_speed() const { return sound_speed_; }
+  /// The c_s of the artificial viscosity: sound_speed(), or sqrt(E / rho0) with
+  /// numerics.viscosity_sound_speed: bar.
+  double viscosity_sound_speed() const { return viscosity_sound_speed_; }
   double runaway_speed() const { return runaway_speed_; }
   /// The coming step's dt: min(C h / (c_s + |v|max), f sqrt(h / |a|max)), where |a|max also
   /// covers each body's linear acceleration |F/M + g|, cut so that the step ends at time_limit
@@ -107,7 +111,7 @@ class EngineCore {
 
  private:
   double gravity_ = 0, h_ = 0, cfl_ = 0, force_factor_ = 0, settling_damping_per_s_ = 0;
-  double sound_speed_ = 0, runaway_speed_ = 0;
+  double sound_speed_ = 0, viscosity_sound_speed_ = 0, runaway_speed_ = 0;
   double time_ = 0, dt_ = 0, time_limit_ = 0;
   bool last_ = false, settling_ = false;
   std::int64_t step_ = 0;

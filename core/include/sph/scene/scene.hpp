@@ -27,6 +27,10 @@ struct MaterialParams {
 };
 
 enum class IntegratorKind { kick_drift_kick };
+/// The c_s of the artificial viscosity (Eq. 18): the P-wave speed sqrt((K + 4G/3) / rho0)
+/// (SPEC 1), or the bar speed sqrt(E / rho0) (issue 17 item 2: the paper does not say which).
+/// The time step always uses the P-wave speed (the fastest wave).
+enum class ViscositySoundSpeed { p_wave, bar };
 enum class NeighbourSearch { cell_list, brute_force };
 
 struct NumericsParams {
@@ -43,12 +47,18 @@ struct NumericsParams {
   double gravity_m_s2 = 9.81;             ///< downward (-z)
   NeighbourSearch neighbour_search = NeighbourSearch::cell_list;
   BoundaryTreatment boundary_treatment = BoundaryTreatment::constitutive_points;  ///< physics/formulation.hpp
+  ViscositySoundSpeed viscosity_sound_speed = ViscositySoundSpeed::p_wave;
 };
 
 /// Lateral earth-pressure coefficient of the geostatic initial state.
 enum class K0Rule { jaky, elastic, value };
+/// The initial stress of soil and walls: geostatic (sigma_zz = -rho0 g (z_s - z), sigma_h = K0
+/// sigma_zz; SPEC 1), or zero, the bed then settling under gravity (issue 17 item 2; needs
+/// initial_state.settling.duration_s > 0).
+enum class InitialStress { geostatic, zero };
 
 struct InitialStateParams {
+  InitialStress stress = InitialStress::geostatic;
   K0Rule k0_rule = K0Rule::jaky;          ///< jaky: 1 - sin(phi); elastic: nu/(1-nu); value: k0_value
   double k0_value = 0.0;                  ///< used when k0_rule == value, in [0, 2]
   double settling_duration_s = 0.0;       ///< damped settling before the impact (0: none)
@@ -158,5 +168,7 @@ const char* to_string(K0Rule);
 const char* to_string(BodyShape);
 const char* to_string(BodyMotion);
 const char* to_string(DomainSymmetry);
+const char* to_string(ViscositySoundSpeed);
+const char* to_string(InitialStress);
 
 }  // namespace sph

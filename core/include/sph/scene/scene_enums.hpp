@@ -23,6 +23,8 @@ template <> const std::vector<K0Rule>& enum_values<K0Rule>();
 template <> const std::vector<BodyShape>& enum_values<BodyShape>();
 template <> const std::vector<BodyMotion>& enum_values<BodyMotion>();
 template <> const std::vector<DomainSymmetry>& enum_values<DomainSymmetry>();
+template <> const std::vector<ViscositySoundSpeed>& enum_values<ViscositySoundSpeed>();
+template <> const std::vector<InitialStress>& enum_values<InitialStress>();
 
 /// The value named `text` exactly (case-sensitive), or nullopt.
 template <class E>
