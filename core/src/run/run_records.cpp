@@ -39,6 +39,11 @@ StateRecord to_record(const Trackers& t) {
   r.set_array("body_extremes", x.data(), nb, 5);
   r.set_text("body_extremes_columns",
              "peak_axial_force_n, peak_axial_force_time_s, max_depth_m, max_depth_time_s, initial_lowest_z_m");
+  for (std::size_t b = 0; b < nb; ++b) {
+    t.extremes[b].force_average_0p5ms.save(r, "body" + std::to_string(b) + "_force_average_0p5ms");
+    t.extremes[b].force_average_1ms.save(r, "body" + std::to_string(b) + "_force_average_1ms");
+  }
+  r.set_real("last_impact_time_s", t.last_impact_time);
   StopCriteria::save(t.stop, r);
   return r;
 }
@@ -63,8 +68,12 @@ void track_release(Trackers& t, const StepDiagnostics& d) {
 }
 
 void track_extremes(Trackers& t, const std::vector<BodyDiagnostics>& bodies, double impact_time, double z_surface) {
+  const double step_start = t.last_impact_time;
+  t.last_impact_time = impact_time;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     BodyExtremes& x = t.extremes[b];
+    x.force_average_0p5ms.add(step_start, impact_time, bodies[b].force.z);
+    x.force_average_1ms.add(step_start, impact_time, bodies[b].force.z);
     if (bodies[b].force.z > x.peak_axial_force) {
       x.peak_axial_force = bodies[b].force.z;
       x.peak_axial_force_time = impact_time;
@@ -122,8 +131,12 @@ Trackers trackers_from(const StateRecord& r, std::size_t bodies) {
   t.scene_file = r.text("scene_file");
   const std::vector<double> x = r.array<double>("body_extremes", bodies, 5);
   t.extremes.resize(bodies);
-  for (std::size_t b = 0; b < bodies; ++b)
+  for (std::size_t b = 0; b < bodies; ++b) {
     t.extremes[b] = {x[5 * b], x[5 * b + 1], x[5 * b + 2], x[5 * b + 3], x[5 * b + 4]};
+    t.extremes[b].force_average_0p5ms = WindowedPeak::restore(r, "body" + std::to_string(b) + "_force_average_0p5ms");
+    t.extremes[b].force_average_1ms = WindowedPeak::restore(r, "body" + std::to_string(b) + "_force_average_1ms");
+  }
+  t.last_impact_time = r.real("last_impact_time_s");
   t.stop = StopCriteria::restore(r, bodies);
   return t;
 }
@@ -219,6 +232,13 @@ nlohmann::json run_summary(const Scene& scene, const ParticleCounts& counts, Eng
     bodies.push_back({{"name", scene.bodies[b].name},
                       {"peak_axial_force_n", x.peak_axial_force},
                       {"peak_axial_force_time_s", x.peak_axial_force_time},
+                      {"peak_axial_force_average_0.5ms_n", x.force_average_0p5ms.peak()},
+                      {"peak_axial_force_average_0.5ms_time_s", x.force_average_0p5ms.peak_time()},
+                      {"peak_axial_force_average_1ms_n", x.force_average_1ms.peak()},
+                      {"peak_axial_force_average_1ms_time_s", x.force_average_1ms.peak_time()},
+                      {"peak_axial_force_average_definition",
+                       "peak over the impact of (1/w) x integral of F_z over the last w of impact time (F_z of each "
+                       "step held over it, 0 before the release), w = 0.5 ms or 1 ms; its time: the window's end"},
                       {"max_penetration_depth_m", x.max_depth},
                       {"max_penetration_depth_time_s", x.max_depth_time},
                       {"max_penetration_depth_definition", "z_surface - z_lowest (SPEC 3)"},

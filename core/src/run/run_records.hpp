@@ -13,6 +13,7 @@
 #include "sph/run/engine.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/stop_criteria.hpp"
+#include "sph/run/windowed_peak.hpp"
 #include "sph/scene/scene.hpp"
 
 namespace sph::run_records {
@@ -22,6 +23,9 @@ struct BodyExtremes {
   double peak_axial_force = -INFINITY, peak_axial_force_time = 0;
   double max_depth = -INFINITY, max_depth_time = 0;
   double initial_lowest_z = 0;
+  /// The peak of the axial force's 0.5 ms and 1 ms trailing averages (issue 17 item 2).
+  WindowedPeak force_average_0p5ms{kForceAverageWindows[0]}, force_average_1ms{kForceAverageWindows[1]};
+  static constexpr double kForceAverageWindows[2] = {5e-4, 1e-3};
 };
 
 /// What the driver carries through a run besides the engine: saved in each checkpoint, so that
@@ -38,6 +42,7 @@ struct Trackers {
   std::int64_t snapshot_count = 0, timeseries_rows = 0;
   std::string scene_file;                  ///< the scene file the run was started from
   StopCriteria::State stop;                ///< the early stop's windows and maxima (run.stop_when)
+  double last_impact_time = 0;             ///< impact time at the end of the last tracked step
 };
 
 StateRecord to_record(const Trackers& t);
