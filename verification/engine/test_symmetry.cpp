@@ -30,10 +30,15 @@ namespace {
 
 using sph::DomainSymmetry;
 
-/// The small footpad impact, fast enough for the lists to be rebuilt many times.
-sph::Scene impact(DomainSymmetry symmetry) {
+/// The small footpad impact, fast enough for the lists to be rebuilt many times; with
+/// `hemisphere`, a hemisphere-nosed body instead of the cylinder.
+sph::Scene impact(DomainSymmetry symmetry, bool hemisphere = false) {
   sph::Scene s = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::vertical, {0.0, 0.0, -3.0});
   s.domain.symmetry = symmetry;
+  if (hemisphere) {
+    s.bodies[0].shape = sph::BodyShape::hemisphere_nosed;
+    s.bodies[0].height_m = 0.05;
+  }
   return s;
 }
 
@@ -49,8 +54,8 @@ struct SymmetryRun {
   sph::StepDiagnostics diagnostics;
 };
 
-SymmetryRun run(DomainSymmetry symmetry, double duration) {
-  const sph::Scene scene = impact(symmetry);
+SymmetryRun run(DomainSymmetry symmetry, double duration, bool hemisphere = false) {
+  const sph::Scene scene = impact(symmetry, hemisphere);
   SymmetryRun r;
   r.initial = sph::generate_particles(scene);
   sph::reference::CpuEngine engine(scene, r.initial);
@@ -66,9 +71,9 @@ SymmetryRun run(DomainSymmetry symmetry, double duration) {
   return r;
 }
 
-TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRun) {
+void expect_symmetric_runs_give_the_full_one(bool hemisphere) {
   const double duration = 0.006;
-  const SymmetryRun full = run(DomainSymmetry::none, duration);
+  const SymmetryRun full = run(DomainSymmetry::none, duration, hemisphere);
   std::map<Place, std::size_t> full_index;  // initial place -> index in full.final_state
   for (std::size_t k = 0; k < full.final_state.size(); ++k) {
     const auto i = static_cast<std::size_t>(full.final_state.id[k]);
@@ -77,7 +82,7 @@ TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRun) {
   ASSERT_GT(full.peak_force, 10.0);
   for (DomainSymmetry symmetry : {DomainSymmetry::half, DomainSymmetry::quarter}) {
     SCOPED_TRACE(std::string("domain.symmetry ") + sph::to_string(symmetry));
-    const SymmetryRun part = run(symmetry, duration);
+    const SymmetryRun part = run(symmetry, duration, hemisphere);
     const double factor = symmetry == DomainSymmetry::half ? 2.0 : 4.0;
     EXPECT_NEAR(static_cast<double>(part.initial.size()) * factor, static_cast<double>(full.initial.size()),
                 0.02 * static_cast<double>(full.initial.size()))
@@ -118,6 +123,12 @@ TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRun) {
                 sph::test::kMirrorRoundOff * std::fabs(full.diagnostics.momentum.z) + 1e-12);
     EXPECT_EQ(part.diagnostics.momentum.x, 0.0) << "normal to the x plane: cancels";
   }
+}
+
+TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRun) { expect_symmetric_runs_give_the_full_one(false); }
+
+TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRunForAHemisphereNose) {
+  expect_symmetric_runs_give_the_full_one(true);
 }
 
 TEST(Symmetry, GhostsAreTheMirrorImagesOfTheirSourcesAndCoverTheSearchRadius) {
