@@ -27,8 +27,12 @@ void GpuEngineT<Real>::ensure_capacity(std::size_t n, bool keep_contents) {
   const std::size_t capacity = n + n / 4 + 64;  // room for the slab's (or ghosts') count to wander
   auto grow = [&](auto& buffer, const char* name) {
     using Buffer = std::remove_reference_t<decltype(buffer)>;
+    if (!keep_contents) {
+      buffer.allocate(capacity, name);  // the old one freed first: the lower peak
+      return;
+    }
     Buffer bigger(capacity, name);
-    if (keep_contents && n_ > 0)
+    if (n_ > 0)
       SPH_CUDA_CHECK(cudaMemcpy(bigger.get(), buffer.get(), n_ * sizeof(*buffer.get()), cudaMemcpyDeviceToDevice));
     buffer.swap(bigger);
   };

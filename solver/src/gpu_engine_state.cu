@@ -167,6 +167,16 @@ void GpuEngineT<Real>::restore_state(const EngineState& s) {
       if (ghosts != n - owned)
         throw std::runtime_error("cannot restore the engine state from " + r.source + ": " + std::to_string(ghosts) +
                                  " particles tagged as mirror ghosts, owned_count says " + std::to_string(n - owned));
+      // Each ghost in one place, tagged a ghost, its source not, its planes the scene's.
+      std::vector<bool> placed(n, false);
+      const MirrorMask planes_mask = static_cast<MirrorMask>((planes_.x ? kMirrorX : 0) | (planes_.y ? kMirrorY : 0));
+      for (std::size_t g = 0; g < n - owned; ++g) {
+        const std::uint32_t at = mirror_ghost_at[g], from = mirror_source_at[g];
+        if (placed[at] || !tag_is_ghost(tags[at]) || tag_is_ghost(tags[from]) || (mirror_masks[g] & ~planes_mask) != 0)
+          throw std::runtime_error("cannot restore the engine state from " + r.source + ": mirror ghost " +
+                                   std::to_string(g) + " does not fit this run's particles or planes");
+        placed[at] = true;
+      }
       ensure_capacity(n);
       n_ = n;
       owned_ = owned;

@@ -11,9 +11,9 @@
 
 namespace sph::solver {
 
-/// What mirror_particle copies: the neighbour fields of pass A (position, mass, velocity,
-/// density), also those of pass B (stress, R), or every field (at a sort: acceleration, plastic
-/// strain and pass A's new density too).
+/// What mirror_particle copies: the neighbour fields of pass A (position with its low words,
+/// mass, velocity, density; the low-word 4-vector carries pass A's new density along), also
+/// those of pass B (stress, R), or every field (at a sort: acceleration and plastic strain too).
 enum class MirrorFields : int { kinematics = 0, stresses = 1, everything = 2 };
 
 /// Particle `to` becomes the mirror image of particle `from` across `mask` (to == from: in place).
@@ -83,8 +83,9 @@ __global__ void mirror_flags_kernel(ParticleView<Real> p, MirrorPlanes<double> p
     return;
   }
   const Real4<Real> pm = p.position_mass[i];
-  const bool near_x = static_cast<double>(pm.x) - planes.x0 < radius;
-  const bool near_y = static_cast<double>(pm.y) - planes.y0 < radius;
+  const Real4<Real> low = p.position_low_density_next[i];  // the whole position, as the CPU engine's test
+  const bool near_x = static_cast<double>(pm.x) + static_cast<double>(low.x) - planes.x0 < radius;
+  const bool near_y = static_cast<double>(pm.y) + static_cast<double>(low.y) - planes.y0 < radius;
   flags[i] = owned && ((mask & kMirrorX) == 0 || near_x) && ((mask & kMirrorY) == 0 || near_y) ? 1u : 0u;
 }
 
