@@ -18,6 +18,7 @@
 #include <unistd.h>
 #include <utility>
 
+#include "compare.hpp"
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/io/run_directory.hpp"
 #include "sph/particles/generate.hpp"
@@ -32,6 +33,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using sph::test::same_bits;
+
 /// An impact fast enough that the neighbour lists are rebuilt (and the particles re-sorted)
 /// before and after the restart point.
 sph::Scene restart_scene() {
@@ -39,11 +42,6 @@ sph::Scene restart_scene() {
   s.bodies[0].angular_velocity_rad_s = {0.0, 3.0, 10.0};
   s.bodies[0].initial_gap_m = 0.0;
   return s;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 /// Every ParticleSet array, body state and diagnostic value equal bit for bit.

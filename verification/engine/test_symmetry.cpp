@@ -28,6 +28,8 @@
 
 namespace {
 
+using sph::test::same_bits;
+
 using sph::DomainSymmetry;
 
 /// The small footpad impact, fast enough for the lists to be rebuilt many times; with
@@ -210,11 +212,6 @@ TEST(Symmetry, SoilThatCrossesAPlaneComesBackAsItsImage) {
   EXPECT_EQ(q.sxy[k], -7.0);
   EXPECT_EQ(q.sxz[k], -3.0);
   EXPECT_EQ(q.syz[k], 2.0);
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 TEST(Symmetry, ARestartedQuarterRunIsBitIdentical) {

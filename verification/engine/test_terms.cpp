@@ -7,11 +7,14 @@
 #include <cstring>
 #include <vector>
 
+#include "compare.hpp"
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
 #include "test_scenes.hpp"
 
 namespace {
+
+using sph::test::same_bits;
 
 sph::ParticleSet run(const sph::Scene& scene, bool specialise, int steps) {
   sph::reference::CpuEngineOptions options;
@@ -20,11 +23,6 @@ sph::ParticleSet run(const sph::Scene& scene, bool specialise, int steps) {
   engine.release_bodies();
   for (int s = 0; s < steps; ++s) engine.step();
   return engine.particles();
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 TEST(FormulationTerms, WithoutArtificialStressTheSpecialisedPassesAreTheGeneralOnesBitForBit) {

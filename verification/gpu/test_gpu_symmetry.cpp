@@ -16,6 +16,7 @@
 #include <tuple>
 
 #include "compare.hpp"
+#include "particle_fields.hpp"
 #include "require_gpu.hpp"
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/particles/generate.hpp"
@@ -34,25 +35,7 @@ sph::Scene symmetric(sph::DomainSymmetry symmetry) {
   return s;
 }
 
-/// Displacement, velocity and stress of every particle, in generation-id order.
-void fields(const sph::ParticleSet& p, const sph::ParticleSet& initial, std::vector<double>& displacement,
-            std::vector<double>& velocity, std::vector<double>& stress) {
-  const std::size_t n = p.size();
-  displacement.assign(3 * n, 0);
-  velocity.assign(3 * n, 0);
-  stress.assign(6 * n, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(p.id[k]);
-    const double d[3] = {p.x[k] - initial.x[i], p.y[k] - initial.y[i], p.z[k] - initial.z[i]};
-    const double v[3] = {p.vx[k], p.vy[k], p.vz[k]};
-    const double s[6] = {p.sxx[k], p.syy[k], p.szz[k], p.sxy[k], p.syz[k], p.sxz[k]};
-    for (int c = 0; c < 3; ++c) {
-      displacement[3 * i + c] = d[c];
-      velocity[3 * i + c] = v[c];
-    }
-    for (int c = 0; c < 6; ++c) stress[6 * i + c] = s[c];
-  }
-}
+using sph::test::fields_by_id;
 
 TEST(GpuSymmetry, QuarterAndHalfDomainsAgreeWithTheCpuEngines) {
   SPH_SKIP_WITHOUT_GPU();
@@ -74,16 +57,15 @@ TEST(GpuSymmetry, QuarterAndHalfDomainsAgreeWithTheCpuEngines) {
     cpu.copy_particles(pc);
     gpu->copy_particles(pg);
     ASSERT_EQ(pg.size(), initial.size());
-    std::vector<double> dg, vg, sg, dc, vc, sc;
-    fields(pg, initial, dg, vg, sg);
-    fields(pc, initial, dc, vc, sc);
+    const sph::test::ParticleFields g = fields_by_id(pg, initial), c = fields_by_id(pc, initial);
     const double bound = sph::test::gpu_field_tolerance(steps);
     std::printf("%s: relative L2 after %d steps: displacement %.3g, velocity %.3g, stress %.3g (bound %.3g)\n",
-                sph::to_string(symmetry), steps, sph::verification::relative_l2(dg, dc),
-                sph::verification::relative_l2(vg, vc), sph::verification::relative_l2(sg, sc), bound);
-    EXPECT_TRUE(sph::test::relative_l2_within(dg, dc, bound)) << "displacement";
-    EXPECT_TRUE(sph::test::relative_l2_within(vg, vc, bound)) << "velocity";
-    EXPECT_TRUE(sph::test::relative_l2_within(sg, sc, bound)) << "stress";
+                sph::to_string(symmetry), steps, sph::verification::relative_l2(g.displacement, c.displacement),
+                sph::verification::relative_l2(g.velocity, c.velocity),
+                sph::verification::relative_l2(g.stress, c.stress), bound);
+    EXPECT_TRUE(sph::test::relative_l2_within(g.displacement, c.displacement, bound)) << "displacement";
+    EXPECT_TRUE(sph::test::relative_l2_within(g.velocity, c.velocity, bound)) << "velocity";
+    EXPECT_TRUE(sph::test::relative_l2_within(g.stress, c.stress, bound)) << "stress";
     EXPECT_TRUE(sph::test::relative_close(gpu->body_diagnostics()[0].force.z, cpu.body_diagnostics()[0].force.z,
                                           sph::test::kGpuHeadline))
         << "whole-body force: gpu " << gpu->body_diagnostics()[0].force.z << ", cpu "
@@ -153,17 +135,16 @@ TEST(GpuSymmetry, RestartedQuarterRunFollowsTheUninterruptedOne) {
   for (std::size_t k = 0; k < a.size(); ++k)
     identical += a.id[k] == b.id[k] && a.x[k] == b.x[k] && a.y[k] == b.y[k] && a.z[k] == b.z[k] &&
                  a.vx[k] == b.vx[k] && a.szz[k] == b.szz[k] && a.sxz[k] == b.sxz[k];
-  std::vector<double> da, va, sa, db, vb, sb;
-  fields(a, initial, da, va, sa);
-  fields(b, initial, db, vb, sb);
+  const sph::test::ParticleFields fa = fields_by_id(a, initial), fb = fields_by_id(b, initial);
   const double bound = sph::test::gpu_field_tolerance(half);
   std::printf("quarter GPU restart after %d + %d steps: %zu of %zu particles bit-identical; relative L2 displacement "
               "%.3g, velocity %.3g, stress %.3g (bound %.3g)\n",
-              half, half, identical, a.size(), sph::verification::relative_l2(db, da),
-              sph::verification::relative_l2(vb, va), sph::verification::relative_l2(sb, sa), bound);
-  EXPECT_TRUE(sph::test::relative_l2_within(db, da, bound)) << "displacement";
-  EXPECT_TRUE(sph::test::relative_l2_within(vb, va, bound)) << "velocity";
-  EXPECT_TRUE(sph::test::relative_l2_within(sb, sa, bound)) << "stress";
+              half, half, identical, a.size(), sph::verification::relative_l2(fb.displacement, fa.displacement),
+              sph::verification::relative_l2(fb.velocity, fa.velocity),
+              sph::verification::relative_l2(fb.stress, fa.stress), bound);
+  EXPECT_TRUE(sph::test::relative_l2_within(fb.displacement, fa.displacement, bound)) << "displacement";
+  EXPECT_TRUE(sph::test::relative_l2_within(fb.velocity, fa.velocity, bound)) << "velocity";
+  EXPECT_TRUE(sph::test::relative_l2_within(fb.stress, fa.stress, bound)) << "stress";
   EXPECT_NEAR(second->body_diagnostics()[0].position.z, straight->body_diagnostics()[0].position.z,
               sph::test::kGpuBodyPosition);
 }

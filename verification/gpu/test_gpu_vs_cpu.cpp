@@ -17,6 +17,7 @@
 #include <unordered_map>
 
 #include "compare.hpp"
+#include "particle_fields.hpp"
 #include "require_gpu.hpp"
 #include "sph/io/checkpoint_writer.hpp"
 #include "sph/particles/generate.hpp"
@@ -34,30 +35,8 @@ namespace {
 
 sph::Scene comparison_scene() { return sph::test::gpu_comparison_impact(); }
 
-/// Field arrays indexed by generation id.
-struct Fields {
-  std::vector<double> displacement, velocity, stress;
-};
-
-Fields fields_by_id(const sph::ParticleSet& p, const sph::ParticleSet& initial) {
-  const std::size_t n = p.size();
-  Fields f;
-  f.displacement.assign(3 * n, 0);
-  f.velocity.assign(3 * n, 0);
-  f.stress.assign(6 * n, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto i = static_cast<std::size_t>(p.id[k]);
-    f.displacement[3 * i] = p.x[k] - initial.x[i];
-    f.displacement[3 * i + 1] = p.y[k] - initial.y[i];
-    f.displacement[3 * i + 2] = p.z[k] - initial.z[i];
-    f.velocity[3 * i] = p.vx[k];
-    f.velocity[3 * i + 1] = p.vy[k];
-    f.velocity[3 * i + 2] = p.vz[k];
-    const double s[6] = {p.sxx[k], p.syy[k], p.szz[k], p.sxy[k], p.syz[k], p.sxz[k]};
-    for (int c = 0; c < 6; ++c) f.stress[6 * i + c] = s[c];
-  }
-  return f;
-}
+using Fields = sph::test::ParticleFields;
+using sph::test::fields_by_id;
 
 void compare_fields_after_first_steps(const sph::solver::GpuEngineOptions& options,
                                       const sph::Scene& scene = comparison_scene()) {

@@ -133,3 +133,14 @@ TEST(Compare, PrintedDigits) {
 }
 
 }  // namespace
+
+TEST(SameBits, EqualBitsOnlyNotEqualValues) {
+  using sph::verification::same_bits;
+  EXPECT_TRUE(same_bits(std::vector<double>{1.0, -2.5}, std::vector<double>{1.0, -2.5}));
+  EXPECT_TRUE(same_bits(std::vector<double>{}, std::vector<double>{}));
+  EXPECT_FALSE(same_bits(std::vector<double>{0.0}, std::vector<double>{-0.0})) << "== would pass";
+  EXPECT_FALSE(same_bits(std::vector<double>{1.0}, std::vector<double>{1.0, 1.0})) << "sizes";
+  EXPECT_FALSE(same_bits(std::vector<double>{1.0}, std::vector<double>{std::nextafter(1.0, 2.0)}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(same_bits(std::vector<double>{nan}, std::vector<double>{nan})) << "== would fail";
+}

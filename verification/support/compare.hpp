@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -105,12 +106,20 @@ inline ::testing::AssertionResult relative_l2_close(const std::vector<double>& a
                                        << ")";
 }
 
+/// The same size and the same bits element for element (restarts, specialised kernels): stricter
+/// than ==, it tells -0 from +0 and passes a NaN against the same NaN.
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
 }  // namespace sph::verification
 
 // Names under which the engine and GPU tests (namespace sph::test) call these helpers.
 namespace sph::test {
 using sph::verification::relative_close;
 using sph::verification::relative_l2;
+using sph::verification::same_bits;
 using sph::verification::within_abs;
 /// Same as sph::verification::relative_l2_close.
 inline ::testing::AssertionResult relative_l2_within(const std::vector<double>& actual,
