@@ -70,8 +70,6 @@ class EngineCore {
   /// Every body's state and loads (Engine::body_diagnostics), the whole body's in a symmetric
   /// domain (domain.symmetry: the computed share's loads as the whole body's, symmetry.hpp).
   std::vector<BodyDiagnostics> body_diagnostics() const;
-  /// The mirror planes of the scene (none: count() == 0).
-  const MirrorPlanes<double>& mirror_planes() const { return planes_; }
   bool bodies_are_sane() const;
   /// A body's diagnostics with its loads as the whole body's (unchanged without symmetry).
   BodyDiagnostics whole_body(BodyDiagnostics d) const;

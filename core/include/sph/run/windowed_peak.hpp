@@ -21,7 +21,6 @@ class WindowedPeak {
   double window_s() const { return window_; }
   double peak() const { return peak_; }
   double peak_time() const { return peak_time_; }  ///< end of the window of the peak
-  bool empty() const { return samples_.empty() && !has_peak_; }
   /// Saved under `prefix` (arrays `prefix`_samples: t_start, t_end, f; reals for the rest).
   void save(StateRecord& r, const std::string& prefix) const;
   static WindowedPeak restore(const StateRecord& r, const std::string& prefix);
