@@ -16,7 +16,7 @@ set(_sph_study_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1" "PYTHONPATH=${CM
 if(TARGET sph_theory_cli)
   list(APPEND _sph_study_env "SPH_THEORY_EXECUTABLE=$<TARGET_FILE:sph_theory_cli>")
 endif()
-foreach(module timeseries stages sinkage studyfile rundirs pipeline)
+foreach(module timeseries stages sinkage studyfile rundirs pipeline bearing_capacity bearing)
   add_test(NAME study_${module}
            COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.study.tests.test_${module}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
