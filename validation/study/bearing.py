@@ -21,9 +21,15 @@ From each run directory (summary.json, scene.resolved.yaml, timeseries.csv):
 - theory: Terzaghi's and Vesic's q_ult at the surface (D = 0) and embedded at D = s (q = gamma s),
   Vesic also with Hansen's depth factors, from the run's own material (phi, c, gamma = rho g);
   the ratios measured / theory; Davis's non-associated strength (c*, phi*) for psi as context;
+- the elastic start: the slope dp/ds of a least-squares line over 0 <= s <= 0.5 mm beside a
+  rigid circular punch on an elastic half-space (Boussinesq; e.g. Johnson, Contact Mechanics,
+  1985, 3.8): F = 2 E b s / (1 - nu^2), dp/ds = 2 E / (pi b (1 - nu^2));
 - quasi-static check: rho v^2 and rho c_p v against the theory's surface q_ult;
 - the bed against Prandtl's plane-strain mechanism: its depth and surface reach beside the
-  floor and walls (from the plate's axis).
+  floor and walls (from the plate's axis); where the run kept its last snapshot
+  (snapshots/snapshot_*.h5), how far the plastic zone reached in it: the largest distance from
+  the plate's axis and the largest depth below the surface of a soil particle with plastic
+  strain >= 1 % and >= 10 %, and of one moving faster than 10 % of the plate's speed;
 With several runs: each run's p_s and peak relative to the slowest run's (speed sensitivity).
 Prints a Markdown table; --json writes everything; --csv-dir writes s, p per run; --plot a PNG.
 Exit status 0, 2 for a run that cannot be read (the message names the file).
@@ -93,6 +99,42 @@ def curve(ts, body, radius_m):
     return s, f / (math.pi * radius_m ** 2)
 
 
+ELASTIC_WINDOW_M = 0.0005  # the elastic start's fit: 0 <= s <= this
+
+
+def failure_zone(run_dir, axis_xy, surface_z, plate_speed):
+    """Extent of the plastic and the moving zone in the run's last snapshot (None without one)."""
+    snap_dir = os.path.join(run_dir, "snapshots")
+    if not os.path.isdir(snap_dir):
+        return None
+    files = sorted(f for f in os.listdir(snap_dir) if f.startswith("snapshot_") and f.endswith(".h5"))
+    if not files:
+        return None
+    import h5py
+    path = os.path.join(snap_dir, files[-1])
+    with h5py.File(path, "r") as f:
+        kind = f["kind"][...]
+        pos = f["position"][...]
+        eps = f["plastic_strain"][...]
+        vel = f["velocity"][...]
+        t = float(f.attrs.get("time_s", float("nan")))
+    soil = kind == 0
+    r = np.hypot(pos[:, 0] - axis_xy[0], pos[:, 1] - axis_xy[1])
+    depth = surface_z - pos[:, 2]
+    out = {"snapshot": os.path.relpath(path, run_dir), "time_s": t}
+
+    def extent(sel):
+        sel = sel & soil
+        if not np.any(sel):
+            return {"count": 0, "max_radius_m": 0.0, "max_depth_m": 0.0}
+        return {"count": int(np.count_nonzero(sel)), "max_radius_m": float(r[sel].max()),
+                "max_depth_m": float(depth[sel].max())}
+    out["plastic_strain_1pct"] = extent(eps >= 0.01)
+    out["plastic_strain_10pct"] = extent(eps >= 0.10)
+    out["moving_10pct_of_plate"] = extent(np.linalg.norm(vel, axis=1) >= 0.1 * plate_speed)
+    return out
+
+
 def theory(material, gravity, diameter, depth):
     c, phi, rho = material["cohesion_pa"], material["friction_angle_deg"], material["density_kg_m3"]
     gamma = rho * gravity
@@ -137,6 +179,10 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
     clear_peak = bool(after.min() < (1.0 - PEAK_DROP) * ps[k])
     tail = s >= s_ref
     slope = float(np.polyfit(s[tail], p[tail], 1)[0]) if np.count_nonzero(tail) >= 3 else float("nan")
+    el = s <= ELASTIC_WINDOW_M
+    el_slope = float(np.polyfit(s[el], p[el], 1)[0]) if np.count_nonzero(el) >= 3 else float("nan")
+    e_mod, nu = mat["youngs_modulus_pa"], mat["poisson_ratio"]
+    punch = 2.0 * e_mod / (math.pi * body.radius_m * (1.0 - nu * nu))
     t_surface = theory(mat, g, B, 0.0)
     t_ref = theory(mat, g, B, s_ref)
     t_peak = theory(mat, g, B, float(s[k]))
@@ -150,6 +196,8 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
     bed = sc.bed_size_m
     xy = (doc.get("bodies") or [{}])[0].get("position_xy_m", [0.5 * bed[0], 0.5 * bed[1]])
     wall_from_axis = min(xy[0], bed[0] - xy[0], xy[1], bed[1] - xy[1])
+    surface_z = bed[2]
+    zone = failure_zone(run_dir, xy, surface_z, v)
     rate = {"inertial_pressure_pa": rho * v * v,
             "impedance_pressure_pa": rho * sc.sound_speed_m_s * v}
     out = {
@@ -167,6 +215,8 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
                  "at_end": bool(k == len(ps) - 1),
                  "unsmoothed_max_pa": float(p.max())},
         "end_slope_pa_per_m": slope,
+        "elastic_start": {"window_m": ELASTIC_WINDOW_M, "slope_pa_per_m": el_slope,
+                          "rigid_punch_slope_pa_per_m": punch, "ratio": el_slope / punch},
         "embedment_slope_pa_per_m": {"terzaghi": gamma * bc.factors(mat["friction_angle_deg"])["n_q"],
                                      "vesic": gamma * bc.factors(mat["friction_angle_deg"])["n_q"] * (1 + math.tan(phi))},
         "theory_pa": {"surface": t_surface, "embedded_at_reference": t_ref,
@@ -180,7 +230,8 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
                                       for k2, v2 in rate.items()}),
         "mechanism": dict(mech, floor_below_surface_m=bed[2], wall_from_axis_m=wall_from_axis,
                           floor_over_depth=bed[2] / mech["depth_m"],
-                          wall_over_reach=wall_from_axis / mech["surface_reach_from_axis_m"]),
+                          wall_over_reach=wall_from_axis / mech["surface_reach_from_axis_m"],
+                          last_snapshot=zone),
         "curve": {"settlement_m": s.tolist(), "pressure_pa": p.tolist()},
     }
     if summary:
@@ -240,6 +291,18 @@ def markdown(results, speeds):
                      f"Prandtl mechanism {m['depth_m'] * 1e3:.0f} mm deep (floor {m['floor_below_surface_m'] * 1e3:.0f} mm), "
                      f"reaches {m['surface_reach_from_axis_m'] * 1e3:.0f} mm from the axis (wall at {m['wall_from_axis_m'] * 1e3:.0f} mm)")
         lines.append("")
+        e = r["elastic_start"]
+        lines.append(f"elastic start dp/ds over 0..{e['window_m'] * 1e3:g} mm: {e['slope_pa_per_m'] / 1e6:.1f} kPa/mm, "
+                     f"{e['ratio']:.3f} x the rigid punch's {e['rigid_punch_slope_pa_per_m'] / 1e6:.1f} kPa/mm")
+        lines.append("")
+        z = m.get("last_snapshot")
+        if z:
+            parts = [f"{label}: r <= {z[key]['max_radius_m'] * 1e3:.0f} mm, depth <= {z[key]['max_depth_m'] * 1e3:.0f} mm ({z[key]['count']} particles)"
+                     for label, key in (("plastic strain >= 1 %", "plastic_strain_1pct"),
+                                        ("plastic strain >= 10 %", "plastic_strain_10pct"),
+                                        ("|v| >= 0.1 v_plate", "moving_10pct_of_plate"))]
+            lines.append(f"last snapshot ({z['snapshot']}, t = {z['time_s'] * 1e3:.1f} ms): " + "; ".join(parts))
+            lines.append("")
     if speeds:
         lines.append(f"Speed sensitivity (relative to {speeds['slowest']}):")
         lines.append("")

@@ -7,6 +7,10 @@ A plate of B = 83 mm pushed at v from the surface (gap 0), rows every 0.01 mm of
   w^2/(24 s0^2) = 0.5 % of P0 (the window's second-order bias) and a clear peak;
 - theory: the run's material through bearing_capacity.py (also a non-default c, phi), the
   ratios measured / theory, rho v^2 and rho c_p v, the wall's distance from the plate's axis;
+- the elastic start: the slope over 0..0.5 mm of the linear curve is k, the rigid punch's
+  2 E/(pi b (1 - nu^2)) by hand (51.64 kPa/mm for TJ-1 under b = 41.5 mm);
+- the last snapshot: a synthetic snapshot with plastic strain and speed set on known particles
+  gives their largest distance from the axis and depth (walls and bodies ignored);
 - two speeds: the faster run's p and peak relative to the slower's;
 - the CLI: exit 0 with --json/--csv-dir/--plot, 2 for a missing run, a free (not prescribed)
   body, a plate that never reaches the surface and a bad option.
@@ -119,6 +123,44 @@ class Theory(unittest.TestCase):
         self.assertAlmostEqual(r["mechanism"]["floor_below_surface_m"], 0.25, places=12)
         d = bc.davis_reduced_strength(700.0, 40.0, 0.0)
         self.assertAlmostEqual(r["davis_non_associated"]["friction_angle_deg"], d["friction_angle_deg"], places=12)
+
+    def test_elastic_start(self):
+        r = bearing.analyse_run(write_plate_run(self.root, "lin", linear()))
+        e = r["elastic_start"]
+        self.assertAlmostEqual(e["slope_pa_per_m"], 1.5e6, delta=1e-3)
+        punch = 2 * 3e6 / (math.pi * 0.0415 * (1 - 0.33 ** 2))
+        self.assertAlmostEqual(e["rigid_punch_slope_pa_per_m"], punch, places=3)
+        self.assertAlmostEqual(punch / 1e6, 51.64, places=2)
+        self.assertAlmostEqual(e["ratio"], 1.5e6 / punch, places=9)
+
+    def test_last_snapshot_zone(self):
+        import h5py
+        run = write_plate_run(self.root, "snap", linear())
+        os.makedirs(os.path.join(run, "snapshots"))
+        # soil (0), wall (1), body (2); axis at (0.4, 0.4), surface z = 0.25
+        pos = np.array([[0.40, 0.40, 0.24], [0.50, 0.40, 0.20], [0.40, 0.46, 0.10],
+                        [0.70, 0.70, 0.05], [0.75, 0.40, 0.00]])
+        kind = np.array([0, 0, 0, 0, 1], dtype=np.uint8)
+        eps = np.array([0.5, 0.05, 0.01, 0.0, 0.9])
+        vel = np.zeros((5, 3))
+        vel[3, 2] = 0.006  # 0.12 v_plate
+        vel[4, 0] = 1.0    # a wall particle: ignored
+        for name, step in (("snapshot_000000.h5", 0), ("snapshot_000100.h5", 100)):
+            with h5py.File(os.path.join(run, "snapshots", name), "w") as f:
+                f["kind"], f["position"] = kind, pos
+                f["plastic_strain"] = eps if step else np.zeros(5)
+                f["velocity"] = vel
+                f.attrs["time_s"] = 0.1 * step / 100
+        z = bearing.analyse_run(run)["mechanism"]["last_snapshot"]
+        self.assertEqual(z["snapshot"], os.path.join("snapshots", "snapshot_000100.h5"))
+        self.assertEqual(z["plastic_strain_1pct"]["count"], 3)
+        self.assertAlmostEqual(z["plastic_strain_1pct"]["max_radius_m"], 0.10, places=12)
+        self.assertAlmostEqual(z["plastic_strain_1pct"]["max_depth_m"], 0.15, places=12)
+        self.assertEqual(z["plastic_strain_10pct"]["count"], 1)
+        self.assertAlmostEqual(z["plastic_strain_10pct"]["max_depth_m"], 0.01, places=12)
+        self.assertEqual(z["moving_10pct_of_plate"]["count"], 1)
+        self.assertAlmostEqual(z["moving_10pct_of_plate"]["max_radius_m"], math.hypot(0.3, 0.3), places=12)
+        self.assertIsNone(bearing.analyse_run(write_plate_run(self.root, "nosnap", linear()))["mechanism"]["last_snapshot"])
 
     def test_other_material(self):
         r = bearing.analyse_run(write_plate_run(self.root, "m", linear(),
