@@ -1,7 +1,8 @@
 # validation/study: the footpad validation study (Python 3 with numpy, h5py, matplotlib; the
 # package validation.study, the CLI run_study.py; no build step). Tests (unittest) under label unit,
 # with the interpreter validation/analysis chose (SPH_ANALYSIS_PYTHON, default /usr/bin/python3).
-# The tests that need sph-theory get it as $<TARGET_FILE:sph_theory_cli> (skipped without it).
+# The tests that need sph-theory get it as $<TARGET_FILE:sph_theory_cli>, study_overrides sph as
+# $<TARGET_FILE:sph> (skipped without them).
 if(NOT SPH_BUILD_TESTS)
   return()
 endif()
@@ -16,7 +17,11 @@ set(_sph_study_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1" "PYTHONPATH=${CM
 if(TARGET sph_theory_cli)
   list(APPEND _sph_study_env "SPH_THEORY_EXECUTABLE=$<TARGET_FILE:sph_theory_cli>")
 endif()
-foreach(module timeseries stages sinkage studyfile rundirs pipeline bearing_capacity bearing)
+if(TARGET sph)   # study_overrides checks derived scenes with the real `sph validate`
+  list(APPEND _sph_study_env "SPH_EXECUTABLE=$<TARGET_FILE:sph>")
+endif()
+foreach(module timeseries stages sinkage studyfile rundirs pipeline bearing_capacity bearing
+               overrides)
   add_test(NAME study_${module}
            COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.study.tests.test_${module}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

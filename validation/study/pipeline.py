@@ -29,7 +29,7 @@ import numpy as np
 
 from verification.common import REPO_ROOT, modules, result_paths
 
-from . import metrics, rundirs, scenes, sinkage, stages, theory
+from . import metrics, overrides, rundirs, scenes, sinkage, stages, theory
 from . import timeseries as tsmod
 
 ANALYZE_RUN = "validation.analysis.analyze_run"     # run as python3 -m (modules.command)
@@ -108,8 +108,12 @@ def run_cases(study, tools, engine=None, only=None, rerun=False, dry_run=False, 
                 "(pass --rerun to remove it and run again)")
             report.append((case.name, "skipped", f"{st.state}: {st.reason}"))
             continue
+        derived = (f"[{case.name}] scene {case.scene_path}: {case.scene_ref} + "
+                   f"{overrides.describe(case.override_values())}") if case.overrides else None
         if dry_run:
             pre = "" if st.needs_run else f"(would remove the {st.state} run first) "
+            if derived:
+                log(derived.replace(" scene ", " would write scene ", 1))
             log(f"[{case.name}] would run: {pre}{' '.join(cmd)}")
             report.append((case.name, "would-run", " ".join(cmd)))
             continue
@@ -119,6 +123,9 @@ def run_cases(study, tools, engine=None, only=None, rerun=False, dry_run=False, 
             rundirs.remove_run_directory(case.run_dir)
         os.makedirs(study.output_root, exist_ok=True)
         os.makedirs(os.path.join(study.output_root, "logs"), exist_ok=True)
+        if derived:
+            overrides.write_scenes([case])
+            log(derived)
         log_path = os.path.join(study.output_root, "logs", f"{case.name}.log")
         log(f"[{case.name}] running: {' '.join(cmd)} (log: {log_path})")
         with open(log_path, "w", encoding="utf-8") as lf:
@@ -457,6 +464,9 @@ def postprocess(study, tools, log=_log):
     for case in study.cases:
         b = case.scene.body
         c = {"role": case.role, "scene": case.scene_ref, "run_dir": case.run_dir,
+             "base_case": case.base_case or case.name, "variant": dict(case.variant),
+             "scene_overrides": {o.key: o.value for o in case.overrides},
+             "derived_scene": case.scene_path if case.overrides else None,
              "inputs": {"mass_kg": b.mass_kg, "velocity_m_s": b.speed_down_m_s,
                         "diameter_m": b.diameter_m, "shape": b.shape, "motion": b.motion,
                         "initial_gap_m": b.initial_gap_m, "dp_m": case.scene.dp_m,

@@ -3,10 +3,14 @@
 
 Usage:
   run_study.py STUDY.yaml [--engine auto|cpu|gpu] [--only CASE ...] [--dry-run] [--rerun]
-               [--reanalyze] [--threads N] [--output-root DIR] [--build-dir DIR]
+               [--write-scenes] [--reanalyze] [--threads N] [--output-root DIR] [--build-dir DIR]
                [--sph PATH] [--sph-theory PATH] [--no-runs] [--no-analysis] [--no-theory]
 
 Steps, in order (each skips what is already done):
+  0. scenes: a case with scene overrides runs its derived scene OUTPUT_ROOT/scenes/CASE.yaml
+     (base + overrides), written (atomically) and checked with `sph validate` before anything
+     runs; a refused one is a study-file error (exit 2). --dry-run checks them in a temporary
+     folder; --write-scenes writes and checks them, then stops;
   1. runs: `sph run SCENE -o OUTPUT_ROOT/CASE --engine E -q` for each case that has no run
      directory yet; a complete run (summary.json, no FAILED/RUNNING/*.incomplete) is kept; a
      failed, running/crashed, incomplete or stale one is reported and re-run only with --rerun
@@ -36,12 +40,44 @@ if __name__ == "__main__" and not __package__:
 import argparse
 import os
 import sys
+import tempfile
 
 try:
-    from validation.study import pipeline, studyfile, tools as toolsmod
+    from validation.study import overrides, pipeline, studyfile, tools as toolsmod
 except ImportError as err:
     sys.exit(f"run_study.py: {err}: run with Debian's /usr/bin/python3 (python3-numpy, "
              "python3-h5py, python3-matplotlib)")
+
+
+def _derived_scenes(study, tools, chosen, args):
+    """Step 0: writes (not in a dry run) and checks the derived scenes of the chosen cases.
+    Returns an exit status to stop with, or None to go on."""
+    derived = [c for c in chosen if c.overrides]
+    check = tools.sph and (not args.no_runs or args.write_scenes)
+    problems = []
+    if derived and args.dry_run and not args.write_scenes:
+        if check:
+            with tempfile.TemporaryDirectory(prefix="run_study-scenes-") as tmp:
+                problems = overrides.validate(study, derived, tools.sph, tmp)
+    elif derived:
+        overrides.write_scenes(derived, log=print)
+        if check:
+            problems = overrides.validate(study, derived, tools.sph)
+    if problems:
+        print("run_study.py: invalid study file (a derived scene refused by sph validate):\n"
+              + "\n".join(problems), file=sys.stderr)
+        return 2
+    if derived:
+        print(f"derived scenes: {len(derived)} " + (
+            f"valid (sph validate {tools.sph})" if check else
+            "not checked (sph not found)" if not tools.sph else "not checked (--no-runs)")
+            + ("" if args.dry_run and not args.write_scenes else
+               f", in {os.path.join(study.output_root, 'scenes')}"))
+    if args.write_scenes:
+        for c in derived:
+            print(f"  {c.name:36s} {c.scene_path}")
+        return 0
+    return None
 
 
 def main(argv=None):
@@ -56,6 +92,9 @@ def main(argv=None):
                     help="say what would be run and analysed; run nothing")
     ap.add_argument("--rerun", action="store_true",
                     help="remove and re-run failed, crashed, incomplete or stale runs")
+    ap.add_argument("--write-scenes", action="store_true",
+                    help="write the derived scenes (OUTPUT_ROOT/scenes/CASE.yaml), check them "
+                    "with sph validate, and stop")
     ap.add_argument("--reanalyze", action="store_true", help="re-run analyze_run.py")
     ap.add_argument("--threads", type=int, help="sph run --threads N (default: the study's)")
     ap.add_argument("--output-root", help="override the study file's output_root")
@@ -84,6 +123,9 @@ def main(argv=None):
     only = [c.name for c in chosen]
     print(f"study '{study.name}' ({study.file}): {len(chosen)} case(s), output root "
           f"{study.output_root}, engine {args.engine or study.engine}")
+    rc = _derived_scenes(study, tools, chosen, args)
+    if rc is not None:
+        return rc
     failed = []
     if not args.no_runs:
         try:
@@ -97,9 +139,10 @@ def main(argv=None):
         rep = pipeline.analyze_cases(study, only, args.reanalyze, args.dry_run)
         failed += [(n, "analysis: " + d) for n, a, d in rep if a == "failed"]
     if args.dry_run:
+        width = max([28] + [len(c.name) for c in chosen])
         for c in chosen:
             st = pipeline.status_of(c)
-            print(f"  {c.name:28s} {st.state:10s} {c.run_dir}")
+            print(f"  {c.name:{width}s} {st.state:10s} {c.run_dir}")
         return 0
     if not args.no_theory:
         res = pipeline.postprocess(study, tools)

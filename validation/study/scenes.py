@@ -53,6 +53,9 @@ class Scene:
     end_time_s: float
     material: dict
     bodies: list
+    doc: dict = None       # the parsed YAML document
+    checks: dict = dataclasses.field(default_factory=dict)   # {dotted key: value}: keys a
+    #   study overrode (validation/study/overrides.py), compared by differences() as well
 
     @property
     def body(self):
@@ -139,7 +142,7 @@ def parse_scene(doc, path):
         raise SceneError(f"{path}: malformed scene ({err})") from err
     return Scene(path=path, name=str(doc.get("name", "")), dp_m=dp, h_ratio=h_ratio,
                  bed_size_m=bed, gravity_m_s2=gravity, end_time_s=end_time,
-                 material=material, bodies=bodies)
+                 material=material, bodies=bodies, doc=doc)
 
 
 def load_scene(path):
@@ -159,7 +162,9 @@ def load_scene(path):
 def differences(a, b, rel_tol=1e-9):
     """The study-relevant keys whose values differ between two scenes (e.g. the study's scene
     file and a run's scene.resolved.yaml): name, dp, h/dp, bed, gravity, end time, material,
-    and the first body's shape, motion, diameter, height, mass, gap and velocity."""
+    the first body's shape, motion, diameter, height, mass, gap and velocity, and every key of
+    a.checks (the keys a study file overrides, e.g. numerics.boundary_treatment): b's value
+    there must match (overrides.same)."""
     def close(x, y):
         return abs(x - y) <= rel_tol * max(1.0, abs(x), abs(y))
     out = []
@@ -186,4 +191,14 @@ def differences(a, b, rel_tol=1e-9):
                 out.append(f"bodies[0].{key}")
         if not all(close(x, y) for x, y in zip(a.body.velocity_m_s, b.body.velocity_m_s)):
             out.append("bodies[0].velocity_m_s")
+    if a.checks:
+        from . import overrides
+        for key, want in a.checks.items():
+            try:
+                got = overrides.lookup(b.doc, key)
+            except (KeyError, overrides.OverrideError):
+                got = KeyError
+            if got is KeyError or not overrides.same(want, got):
+                if key not in out:
+                    out.append(key)
     return out

@@ -10,6 +10,8 @@ Format (every key is listed in validation/study/README.md with its default):
     engine: auto                          # auto | cpu | gpu (sph run --engine)
     threads: 0                            # sph run --threads N (0: the program's default)
     output_root: runs/footpad-table3      # required: runs go to OUTPUT_ROOT/CASE
+    scene_overrides:                      # optional: applied to every case's scene
+      numerics.particle_spacing_m: 0.01   #   (dotted keys into the scene; overrides.py)
     cases:                                # required, one or more
       - name: case1-v2-m1.5               # required, unique, A-Z a-z 0-9 . _ -
         scene: data/scenes/paper/footpad-case1-v2-m1.5.yaml   # required, must exist
@@ -17,6 +19,18 @@ Format (every key is listed in validation/study/README.md with its default):
                                           #   (default from the scene: motion prescribed ->
                                           #   plate_sinkage, shape hemisphere_nosed ->
                                           #   hemisphere, else impact)
+        scene_overrides:                  # optional: this case's (after the top level's)
+          domain.symmetry: quarter
+    matrix:                               # optional: each case x one variant of every axis
+      cases: [case1-v2-m1.5]              # optional: the cases expanded (default: all)
+      axes:
+        boundary:                         # axis name
+          - name: adami                   # required; case case1-v2-m1.5--adami
+            suffix: adami                 # optional (default: name; "": no suffix)
+            cases: [case1-v2-m1.5]        # optional: only for these cases (default: all)
+            scene_overrides: {numerics.boundary_treatment: adami}
+    A case with overrides runs the derived scene OUTPUT_ROOT/scenes/CASE.yaml (run_study.py
+    writes it and checks it with sph validate first).
     theory:                               # optional
       bekker_sets:                        # default: the repository's Apollo set,
                                           #   [{name: apollo, file: data/theory/bekker-lunar-apollo.yaml}]
@@ -48,16 +62,17 @@ import re
 
 from verification.common import yaml_io
 
-from . import REPO_ROOT, scenes
+from . import REPO_ROOT, overrides as ovmod, scenes
 
 NAME_RE = re.compile(r"^[A-Za-z0-9._-]+$")
 ENGINES = ("auto", "cpu", "gpu")
 ROLES = ("impact", "hemisphere", "plate_sinkage")
 DEFAULT_BEKKER = ("apollo", "data/theory/bekker-lunar-apollo.yaml")
 
-TOP_KEYS = ("name", "description", "root", "engine", "threads", "output_root", "cases",
-            "theory")
-CASE_KEYS = ("name", "scene", "role")
+TOP_KEYS = ("name", "description", "root", "engine", "threads", "output_root",
+            "scene_overrides", "cases", "matrix", "theory")
+CASE_KEYS = ("name", "scene", "role", "scene_overrides")
+RESERVED = ("study", "report", "scenes", "logs")     # OUTPUT_ROOT's own folders
 THEORY_KEYS = ("bekker_sets", "fit", "use_scene_gap", "curves")
 SET_KEYS = ("name", "file")
 FIT_KEYS = ("case", "min_depth_m", "min_depth_dp", "max_depth_m", "transient_wave_transits",
@@ -77,11 +92,21 @@ class StudyError(ValueError):
 @dataclasses.dataclass
 class Case:
     name: str
-    scene_path: str        # absolute
-    scene_ref: str         # as written in the study file
+    scene_path: str        # absolute: what `sph run` gets (the derived scene with overrides)
+    scene_ref: str         # the base scene as written in the study file
     role: str
-    scene: object          # scenes.Scene (from the scene file)
+    scene: object          # scenes.Scene (of the derived scene, with overrides)
     run_dir: str           # OUTPUT_ROOT/NAME
+    base_scene_path: str = None   # absolute: the base scene file (scene_path without overrides)
+    overrides: list = dataclasses.field(default_factory=list)  # overrides.Override, in order
+    scene_doc: object = None      # the derived scene's YAML document (with overrides)
+    base_case: str = None         # the cases[] entry (matrix: the one it was generated from)
+    variant: dict = dataclasses.field(default_factory=dict)    # matrix: {axis: variant name}
+    base_origin: str = ""         # cases[i] or cases[i].scene_overrides: for messages
+    study_file: str = ""
+
+    def override_values(self):
+        return [(o.key, o.value) for o in self.overrides]
 
 
 @dataclasses.dataclass
@@ -146,7 +171,9 @@ class _Checker:
         self.problems = []
 
     def fail(self, key, message):
-        self.problems.append(f"{self.file}: {key}: {message}")
+        line = f"{self.file}: {key}: {message}"
+        if line not in self.problems:          # a matrix may repeat one problem per case
+            self.problems.append(line)
 
     def unknown(self, mapping, allowed, where):
         for k in mapping:
@@ -242,7 +269,7 @@ def parse_study(doc, file, output_root_override=None):
     out_ref = c.string(doc, "output_root", "", required=True, default="")
     output_root = _resolve(root, output_root_override or out_ref or ".")
 
-    cases = []
+    top_overrides = ovmod.parse_block(c, doc.get("scene_overrides"), "scene_overrides")
     raw_cases = doc.get("cases")
     if raw_cases is None:
         c.fail("cases", "required key is missing (a list of {name, scene})")
@@ -250,7 +277,7 @@ def parse_study(doc, file, output_root_override=None):
     elif not isinstance(raw_cases, list) or not raw_cases:
         c.fail("cases", "must be a non-empty list of {name, scene}")
         raw_cases = []
-    seen = set()
+    bases = []                 # (i, name, scene ref, scene path, scene, role, overrides)
     for i, rc in enumerate(raw_cases):
         where = f"cases[{i}]."
         if not isinstance(rc, dict):
@@ -258,15 +285,8 @@ def parse_study(doc, file, output_root_override=None):
             continue
         c.unknown(rc, CASE_KEYS, where)
         cname = c.string(rc, "name", where, required=True)
-        if cname is not None:
-            if not NAME_RE.match(cname):
-                c.fail(where + "name", f"'{cname}' must be one or more of A-Z a-z 0-9 . _ -")
-            elif cname in seen:
-                c.fail(where + "name", f"'{cname}' appears more than once; case names are "
-                       "unique")
-            elif cname == "study" or cname == "report":
-                c.fail(where + "name", f"'{cname}' is reserved for the study's own outputs")
-            seen.add(cname)
+        if cname is not None and not NAME_RE.match(cname):
+            c.fail(where + "name", f"'{cname}' must be one or more of A-Z a-z 0-9 . _ -")
         sref = c.string(rc, "scene", where, required=True)
         scene = None
         spath = None
@@ -283,17 +303,54 @@ def parse_study(doc, file, output_root_override=None):
         if role is not None and role not in ROLES:
             c.fail(where + "role", f"'{role}' is not a role; allowed: " + ", ".join(ROLES))
             role = None
-        if scene is not None:
-            if scene.body is None:
-                c.fail(where + "scene", f"'{sref}' has no body; a study case needs one")
-            elif role is None:
-                role = scene.role()
-            elif role == "plate_sinkage" and scene.body.motion != "prescribed":
-                c.fail(where + "role", "plate_sinkage needs a scene whose body has motion: "
-                       f"prescribed ('{sref}' has motion: {scene.body.motion})")
+        case_overrides = ovmod.parse_block(c, rc.get("scene_overrides"),
+                                           where + "scene_overrides")
         if cname and spath:
-            cases.append(Case(name=cname, scene_path=spath, scene_ref=sref, role=role or "impact",
-                              scene=scene, run_dir=os.path.join(output_root, cname)))
+            bases.append((i, cname, sref, spath, scene, role, case_overrides))
+    matrix = ovmod.parse_matrix(c, doc.get("matrix"), [b[1] for b in bases], NAME_RE)
+
+    cases = []
+    seen = set()
+    for i, bname, sref, spath, base_scene, role, case_overrides in bases:
+        where = f"cases[{i}]."
+        for cname, variant, variant_overrides in ovmod.expand(c, bname, matrix):
+            if cname in seen:
+                c.fail(where + "name", f"'{cname}' appears more than once; case names are "
+                       "unique" + (" (a matrix generated it)" if variant else ""))
+            elif cname in RESERVED:
+                c.fail(where + "name", f"'{cname}' is reserved for the study's own outputs")
+            seen.add(cname)
+            ovs = top_overrides + case_overrides + variant_overrides
+            origin = where + "scene_overrides" if case_overrides else f"cases[{i}]"
+            case = Case(name=cname, scene_path=spath, scene_ref=sref, role=role or "impact",
+                        scene=base_scene, run_dir=os.path.join(output_root, cname),
+                        base_scene_path=spath, overrides=ovs, base_case=bname,
+                        variant=variant, base_origin=origin,
+                        study_file=os.path.relpath(os.path.abspath(file), root))
+            scene = base_scene
+            if base_scene is not None and ovs:
+                case.scene_path = os.path.join(output_root, "scenes", cname + ".yaml")
+                try:
+                    case.scene_doc = ovmod.derive(base_scene.doc, ovs, cname)
+                    scene = scenes.parse_scene(case.scene_doc, case.scene_path)
+                    scene.checks = ovmod.checks(case.scene_doc, ovs)
+                except ovmod.OverrideError as err:
+                    c.fail(f"{err.override.origin}.{err.override.key}",
+                           f"case '{cname}': {err} ('{sref}')")
+                    scene = None
+                except scenes.SceneError as err:
+                    c.fail(origin, f"case '{cname}': the derived scene: {err}")
+                    scene = None
+                case.scene = scene
+            if scene is not None:
+                if scene.body is None:
+                    c.fail(where + "scene", f"'{sref}' has no body; a study case needs one")
+                elif role is None:
+                    case.role = scene.role()
+                elif role == "plate_sinkage" and scene.body.motion != "prescribed":
+                    c.fail(where + "role", "plate_sinkage needs a scene whose body has motion: "
+                           f"prescribed ('{sref}' has motion: {scene.body.motion})")
+            cases.append(case)
 
     theory = doc.get("theory")
     if theory is None:
