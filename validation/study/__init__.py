@@ -5,6 +5,7 @@ comparisons. Definitions and commands: validation/study/README.md.
 Modules:
   studyfile   the study YAML format and its validation (StudyError: '<file>: <key>: <message>')
   scenes      the few scene keys the study needs (mass, velocity, diameter, shape, dp, ...)
+  overrides   scene overrides and the matrix of a study file; derived scenes, sph validate
   rundirs     completeness of a run directory (complete / failed / running / incomplete / ...)
   timeseries  timeseries.csv of a run (docs/OUTPUTS.md)
   metrics     the case table: peaks, times, final depth, provenance (summary.json + time series)

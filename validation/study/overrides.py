@@ -33,8 +33,8 @@ import textwrap
 
 from verification.common import yaml_io
 
-Override = collections.namedtuple("Override", "key value origin")   # origin: where in the study
-                                                                     # file, e.g. cases[2].scene_overrides
+# origin: where in the study file it was given, e.g. cases[2].scene_overrides
+Override = collections.namedtuple("Override", "key value origin")
 VARIANT_KEYS = ("name", "suffix", "cases", "scene_overrides")
 MATRIX_KEYS = ("cases", "axes")
 

@@ -11,10 +11,9 @@ import stat
 import subprocess
 import sys
 import tempfile
-import textwrap
 import unittest
 
-from validation.study import overrides, pipeline, rundirs, scenes, studyfile, tools
+from validation.study import overrides, pipeline, rundirs, studyfile, tools
 from verification.common import yaml_io
 
 from . import _paths
@@ -156,9 +155,11 @@ class StudyOverrides(unittest.TestCase):
     def test_expansion(self):
         s = studyfile.load_study(self.write(STUDY))
         self.assertEqual([c.name for c in s.cases],
-                         ["a--cp", "a--adami", "b--cp", "b--cp--zero", "b--adami", "b--adami--zero"])
+                         ["a--cp", "a--adami", "b--cp", "b--cp--zero", "b--adami",
+                          "b--adami--zero"])
         c = s.case("b--adami--zero")
-        self.assertEqual(c.scene_path, os.path.join(self.d, "out", "scenes", "b--adami--zero.yaml"))
+        self.assertEqual(c.scene_path,
+                         os.path.join(self.d, "out", "scenes", "b--adami--zero.yaml"))
         self.assertEqual(c.base_scene_path, os.path.join(self.d, "scenes", "b.yaml"))
         self.assertEqual(c.run_dir, os.path.join(self.d, "out", "b--adami--zero"))
         self.assertEqual((c.base_case, c.variant), ("b", {"bt": "adami", "init": "zero"}))
@@ -201,13 +202,15 @@ class StudyOverrides(unittest.TestCase):
                  "matrix.axes.init: no variant applies to case 'a'"),
                 (STUDY.replace("{initial_state.stress: zero,", "{numerics.boundary_treatment: x,"),
                  "matrix.axes.init[1].scene_overrides.numerics.boundary_treatment: also set by "
-                 "matrix.axes.bt[0].scene_overrides.numerics.boundary_treatment (case 'b--cp--zero')"),
+                 "matrix.axes.bt[0].scene_overrides.numerics.boundary_treatment "
+                 "(case 'b--cp--zero')"),
                 (STUDY.replace("- name: adami", "- name: adami\n        suffix: cp"),
                  "matrix.axes.bt[1].suffix: 'cp' is the case-name suffix of another variant"),
                 (STUDY.replace("- name: adami", "- name: adami\n        colour: red"),
                  "matrix.axes.bt[1].colour: unknown key; allowed keys: name, suffix, cases"),
                 (STUDY.replace("matrix:\n", "matrix:\n  cases: [a]\n")
-                 .replace("cases: [b]", "cases: [a]").replace("  - name: b\n", "  - name: a--cp\n"),
+                 .replace("cases: [b]", "cases: [a]")
+                 .replace("  - name: b\n", "  - name: a--cp\n"),
                  "cases[1].name: 'a--cp' appears more than once"),
                 (STUDY.replace("matrix:\n  axes:", "matrix:\n  axis:"),
                  "matrix.axis: unknown key; allowed keys: cases, axes")):
@@ -233,9 +236,9 @@ class StudyOverrides(unittest.TestCase):
             self.assertEqual(f.read().split()[:2], ["run", path])
         with open(path) as f:
             text = f.read()
-        self.assertTrue(text.replace("\n# ", " ").startswith("# Derived scene of case 'b--adami--zero' of the study "
-                                        "study.yaml: the base scene scenes/b.yaml with the "
-                                        "overrides numerics.particle_spacing_m=0.01,"), text)
+        self.assertTrue(text.replace("\n# ", " ").startswith(
+            "# Derived scene of case 'b--adami--zero' of the study study.yaml: the base scene "
+            "scenes/b.yaml with the overrides numerics.particle_spacing_m=0.01,"), text)
         self.assertIn("initial_state.settling.duration_s=0.05", text.replace("\n# ", " "))
         self.assertEqual(yaml_io.loads(text), s.case("b--adami--zero").scene_doc)
         self.assertEqual([f for f in os.listdir(os.path.dirname(path)) if f.endswith(".tmp")], [])
