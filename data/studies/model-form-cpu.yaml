@@ -28,7 +28,7 @@
 # case 2 with constitutive points stops at 24.8 ms after 454 steps in 92 s (README.md, the
 # default run); the slow cases 1 and 5-7 (2 m/s, heavier pads) take longer to rebound or come to
 # rest, up to the 0.15 s end (about 2 700 steps, 10 min) where neither stop comes; the 50 ms of
-# settling add about 900 steps (4 min) to each stress-zero run. Estimate: 2-5 min a run, 1.5-3 h
+# settling add about 900 steps (3 min) to each stress-zero run. Estimate: 2-5 min a run, 1.5-3 h
 # for the 32 runs on 2 cores (not measured; the other treatments' cost per step is about the
 # same), plus about 20 s of analysis a run.
 name: model-form-cpu
