@@ -57,6 +57,8 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
     options_.domain = mirror_.get();
   }
   material_ = derived_material(scene_);
+  boundary_elastic_energy_ = with_boundary_treatment(
+      scene_.numerics.boundary_treatment, [](auto b) { return boundary_stores_elastic_energy<decltype(b)>(); });
   dp_ = scene_.numerics.particle_spacing_m;
   h_ = scene_.smoothing_length_m();
   brute_force_ = scene_.numerics.neighbour_search == NeighbourSearch::brute_force;
@@ -92,6 +94,10 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
     rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
   }
   refresh_ghosts(HaloStage::momentum);
+  if (extrapolates_boundary_stress()) {
+    pass_boundary_stress();
+    refresh_ghosts(HaloStage::momentum);
+  }
   pass_momentum();
   reduce_body_forces();
   core_.close_kick(viscous_powers_, artificial_stress_powers_, 0.0, 1.0);  // v^0: no closing kick before
@@ -294,6 +300,10 @@ void CpuEngine::step(double time_limit) {
   drift(0.5 * dt);
   ensure_neighbours();
   refresh_ghosts(HaloStage::momentum);
+  if (extrapolates_boundary_stress()) {
+    pass_boundary_stress();
+    refresh_ghosts(HaloStage::momentum);
+  }
   pass_momentum();
   reduce_body_forces();
   kick(0.5 * dt, true);
@@ -314,7 +324,8 @@ StepDiagnostics CpuEngine::diagnostics() {
     double local_vmax2 = 0;
     for (std::size_t i = first; i < last; ++i) {
       const Sym3<double> s{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
-      out[2] += p_.mass[i] / p_.density[i] * DruckerPragerModel::elastic_energy(s, material_);
+      if (boundary_elastic_energy_ || is_kind(p_.kind[i], ParticleKind::soil))
+        out[2] += p_.mass[i] / p_.density[i] * DruckerPragerModel::elastic_energy(s, material_);
       if (!stress_is_finite(s) || !density_is_sane(p_.density[i])) out[6] += 1.0;
       if (!is_kind(p_.kind[i], ParticleKind::soil)) continue;
       const double v2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];

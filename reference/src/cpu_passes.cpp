@@ -42,6 +42,7 @@ void CpuEngine::pass_velocity_gradient(double dt) {
     using Model = typename Form::Model;
     const auto& kernel = form.kernel;
     const double support2 = kernel.support_radius() * kernel.support_radius();
+    const BoundaryParameters<double> boundary = core_.boundary_parameters();
     ordered_block_sums(owned, 2, true, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
     for (std::size_t i = first; i < last; ++i) {
       const KinematicRecord ri = records[i];
@@ -58,17 +59,16 @@ void CpuEngine::pass_velocity_gradient(double dt) {
         accumulate_velocity_gradient(velocity_gradient, density_rate, rj.mass, rj.density, ri.velocity - rj.velocity,
                                      grad_w);
       }
-      const double rho_new = p_.density[i] + dt * density_rate;
+      double rho_new = p_.density[i] + dt * density_rate;
+      const StressUpdate<double> u = particle_stress_update<Boundary, Model>(
+          side_i, Sym3<double>{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]}, velocity_gradient, dt,
+          material_, boundary, rho_new);
       density_next_[i] = rho_new;
-      Sym3<double> stress{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]};
-      if (Boundary::updates_stress(side_i)) {
-        const StressUpdate<double> u = Model::update(stress, velocity_gradient, dt, material_);
-        stress = u.stress;
-        p_.sxx[i] = stress.xx; p_.syy[i] = stress.yy; p_.szz[i] = stress.zz;
-        p_.sxy[i] = stress.xy; p_.syz[i] = stress.yz; p_.sxz[i] = stress.xz;
-        p_.plastic_strain[i] += u.plastic_strain_increment;
-        out[0] += p_.mass[i] / p_.density[i] * u.plastic_work_density;
-      }
+      const Sym3<double>& stress = u.stress;
+      p_.sxx[i] = stress.xx; p_.syy[i] = stress.yy; p_.szz[i] = stress.zz;
+      p_.sxy[i] = stress.xy; p_.syz[i] = stress.yz; p_.sxz[i] = stress.xz;
+      p_.plastic_strain[i] += u.plastic_strain_increment;
+      out[0] += p_.mass[i] / p_.density[i] * u.plastic_work_density;
       if (!stress_is_finite(stress) || !density_is_sane(rho_new)) out[1] += 1.0;
       const Sym3<double> r = Form::artificial_stress ? artificial_stress(stress, rho_new, eps_as) : Sym3<double>{};
       rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
@@ -137,9 +137,11 @@ void CpuEngine::pass_momentum() {
         const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
         // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
         const double w = Form::artificial_stress && (ri.tensile || rj.tensile) ? kernel.value(r) : 0.0;
-        const MomentumPair<double> pair = momentum_pair<double, Form::artificial_stress>(
-            ri.point, Boundary::presented(side_i, ri.point, rj.point, side_j), rj.mass, w, grad_w, prm);
-        acc += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, rj.mass);
+        MomentumPoint<double> point_i = ri.point, point_j = rj.point;
+        Boundary::present(side_i, point_i, side_j, point_j);
+        const MomentumPair<double> pair =
+            momentum_pair<double, Form::artificial_stress>(point_i, point_j, rj.mass, w, grad_w, prm);
+        acc += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
         viscous += pair.viscous_acceleration;
         artificial += pair.artificial_stress_acceleration;
       }
@@ -158,6 +160,48 @@ void CpuEngine::pass_momentum() {
   global_sum(totals, 4);
   viscous_powers_ = {totals[0], totals[1]};
   artificial_stress_powers_ = {totals[2], totals[3]};
+}
+
+void CpuEngine::pass_boundary_stress() {
+  const double eps_as = scene_.numerics.artificial_stress_epsilon;
+  const Vec3<double> gravity = core_.boundary_parameters().gravity;
+  std::vector<Vec3<double>> body_acceleration(core_.bodies().size());
+  for (std::size_t b = 0; b < body_acceleration.size(); ++b) body_acceleration[b] = core_.body_acceleration(b);
+  with_run_formulation(scene_, options_.specialise_terms, h_, [&](auto form) {
+    using Form = decltype(form);
+    using Boundary = typename Form::Boundary;
+    if constexpr (extrapolates_stress<Boundary>()) {
+      const auto& kernel = form.kernel;
+      const double support2 = kernel.support_radius() * kernel.support_radius();
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < owned_; ++i) {
+        if (Boundary::stress_source(PairSide{p_.kind[i], p_.body_id[i]}) != BoundaryStress::extrapolated) continue;
+        const Vec3<double> xw{p_.x[i], p_.y[i], p_.z[i]};
+        ExtrapolationSums<double> sums;
+        for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
+          const std::uint32_t j = *it;
+          if (!is_kind(p_.kind[j], ParticleKind::soil)) continue;
+          const Vec3<double> soil_minus_wall = Vec3<double>{p_.x[j], p_.y[j], p_.z[j]} - xw;
+          const double r2 = norm2(soil_minus_wall);
+          if (r2 >= support2) continue;
+          accumulate_extrapolation(sums, Sym3<double>{p_.sxx[j], p_.syy[j], p_.szz[j], p_.sxy[j], p_.syz[j], p_.sxz[j]},
+                                   p_.density[j], soil_minus_wall, kernel.value(std::sqrt(r2)));
+        }
+        const Vec3<double> a_w = is_kind(p_.kind[i], ParticleKind::body)
+                                     ? body_acceleration[static_cast<std::size_t>(p_.body_id[i])]
+                                     : Vec3<double>{};
+        const Sym3<double> s = extrapolated_stress(sums, gravity - a_w);
+        p_.sxx[i] = s.xx; p_.syy[i] = s.yy; p_.szz[i] = s.zz; p_.sxy[i] = s.xy; p_.syz[i] = s.yz; p_.sxz[i] = s.xz;
+        const Sym3<double> r = Form::artificial_stress ? artificial_stress(s, p_.density[i], eps_as) : Sym3<double>{};
+        rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
+      }
+    }
+  });
+}
+
+bool CpuEngine::extrapolates_boundary_stress() const {
+  return with_boundary_treatment(scene_.numerics.boundary_treatment,
+                                 [](auto b) { return extrapolates_stress<decltype(b)>(); });
 }
 
 }  // namespace sph::reference

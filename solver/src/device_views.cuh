@@ -85,6 +85,7 @@ struct BodyPose {
   Quaternion<Real> orientation;
   Vec3<Real> velocity;
   Vec3<Real> angular_velocity;
+  Vec3<Real> acceleration;  ///< linear, F/M + g under the motion (EngineCore::body_acceleration)
 };
 
 constexpr int kMaxBodies = 16;

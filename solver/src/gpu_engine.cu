@@ -177,6 +177,7 @@ GpuEngineT<Real>::GpuEngineT(const Scene& scene, const ParticleSet& ps, const Gp
   pass_strain_rate(Real(0));
   SPH_CUDA_CHECK_LAUNCH("velocity_gradient_kernel (initial)");
   refresh_ghosts(HaloStage::momentum);
+  pass_boundary_stress();
   pass_momentum(Real(0));
   core_.close_kick(viscous_powers_, artificial_stress_powers_, 0.0, 1.0);  // v^0: no closing kick before
   options_.whole_run = nullptr;  // read only while constructing
@@ -216,6 +217,8 @@ void GpuEngineT<Real>::upload_poses() {
     p.orientation = {Real(s.orientation.w), Real(s.orientation.x), Real(s.orientation.y), Real(s.orientation.z)};
     p.velocity = {Real(s.velocity.x), Real(s.velocity.y), Real(s.velocity.z)};
     p.angular_velocity = {Real(s.angular_velocity.x), Real(s.angular_velocity.y), Real(s.angular_velocity.z)};
+    const Vec3<double> a = core_.body_acceleration(poses.size());
+    p.acceleration = {Real(a.x), Real(a.y), Real(a.z)};
     poses.push_back(p);
   }
   poses_.upload(poses);
@@ -292,8 +295,27 @@ void GpuEngineT<Real>::pass_strain_rate(Real dt) {
     auto* pass_a = options_.strain_rate_loop == NeighbourLoop::warp_per_particle
                        ? velocity_gradient_kernel_warp<Real, Form, kBlock>
                        : velocity_gradient_kernel<Real, Form, kBlock>;
+    const BoundaryParameters<double>& b = core_.boundary_parameters();
+    const BoundaryParameters<Real> boundary{Real(b.reference_density), Real(b.eos_stiffness),
+                                            {Real(b.gravity.x), Real(b.gravity.y), Real(b.gravity.z)}};
     pass_a<<<blocks_for(n_), kBlock>>>(view(), cell_view(), form, material_, dt,
-                                       static_cast<Real>(scene_.numerics.artificial_stress_epsilon), scalars_.get());
+                                       static_cast<Real>(scene_.numerics.artificial_stress_epsilon), boundary,
+                                       scalars_.get());
+  });
+}
+
+template <class Real>
+void GpuEngineT<Real>::pass_boundary_stress() {
+  with_device_formulation([&](auto form) {
+    using Form = decltype(form);
+    if constexpr (extrapolates_stress<typename Form::Boundary>()) {
+      const Vec3<double> g = core_.boundary_parameters().gravity;
+      boundary_stress_kernel<Real, Form, kBlock><<<blocks_for(n_), kBlock>>>(
+          view(), cell_view(), form, static_cast<Real>(scene_.numerics.artificial_stress_epsilon),
+          Vec3<Real>{Real(g.x), Real(g.y), Real(g.z)}, poses_.get());
+      SPH_CUDA_CHECK_LAUNCH("boundary_stress_kernel");
+      refresh_ghosts(HaloStage::momentum);  // the boundary ghosts take their sources' new stress
+    }
   });
 }
 
@@ -391,6 +413,7 @@ void GpuEngineT<Real>::step(double time_limit) {
   SPH_CUDA_CHECK_LAUNCH("kick_drift_kernel (drift)");
   integration_timer_.stop();
   refresh_ghosts(HaloStage::momentum);
+  pass_boundary_stress();
   pass_momentum(half);
   const unsigned int unstable = last_.unstable_count;
   core_.kick_bodies(0.5 * dt);
@@ -424,8 +447,7 @@ template <class Real>
 StepDiagnostics GpuEngineT<Real>::diagnostics() {
   SPH_CUDA_CHECK(cudaMemset(energy_sums_.get(), 0, sizeof(EnergySums)));
   with_device_formulation([&](auto form) {
-    using Model = typename decltype(form)::Model;
-    energy_kernel<Real, Model, kBlock><<<blocks_for(n_), kBlock>>>(view(), material_,
+    energy_kernel<Real, decltype(form), kBlock><<<blocks_for(n_), kBlock>>>(view(), material_,
                                                                    static_cast<Real>(scene_.numerics.gravity_m_s2),
                                                                    energy_sums_.get());
   });

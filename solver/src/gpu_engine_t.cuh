@@ -129,6 +129,9 @@ class GpuEngineT final : public GpuEngine {
   void set_body_particle_velocities();
   void pass_strain_rate(Real dt);
   void pass_momentum(Real half_dt_next_kick);
+  /// The boundary stress of a treatment that extrapolates it (boundary/adami.hpp), then the
+  /// ghosts again; nothing for the others.
+  void pass_boundary_stress();
   int octant_bits() const { return options_.sort_by_octant ? 3 : 0; }
   /// f(Formulation) for the run's kernel (in Real), constitutive model and boundary treatment.
   template <class F>

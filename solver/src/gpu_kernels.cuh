@@ -182,19 +182,17 @@ __device__ inline bool inside_support(const ParticleView<Real>& p, std::uint32_t
 template <class Form, class Real>
 __device__ inline double finish_strain_rate(const ParticleView<Real>& p, std::uint32_t i, const StrainRateSums<Real>& sums,
                                             const typename Form::Model::template Parameters<Real>& material, Real dt,
-                                            Real artificial_stress_epsilon) {
+                                            Real artificial_stress_epsilon, const BoundaryParameters<Real>& boundary) {
   const Real mass = p.position_mass[i].w;
   const Real rho = p.velocity_density[i].w;
-  const Real rho_new = rho + dt * sums.density_rate;
+  Real rho_new = rho + dt * sums.density_rate;
+  const StressUpdate<Real> u = particle_stress_update<typename Form::Boundary, typename Form::Model>(
+      side_of(p, i), stress_of<Real>(p.stress_a[i], p.stress_b[i]), sums.velocity_gradient, dt, material, boundary,
+      rho_new);
   p.position_low_density_next[i].w = rho_new;
-  Sym3<Real> stress = stress_of<Real>(p.stress_a[i], p.stress_b[i]);
-  double plastic_work = 0;
-  if (Form::Boundary::updates_stress(side_of(p, i))) {
-    const StressUpdate<Real> u = Form::Model::update(stress, sums.velocity_gradient, dt, material);
-    stress = u.stress;
-    p.acceleration_strain[i].w += u.plastic_strain_increment;
-    plastic_work = static_cast<double>(mass / rho) * static_cast<double>(u.plastic_work_density);
-  }
+  const Sym3<Real>& stress = u.stress;
+  if (u.plastic_strain_increment != Real(0)) p.acceleration_strain[i].w += u.plastic_strain_increment;
+  const double plastic_work = static_cast<double>(mass / rho) * static_cast<double>(u.plastic_work_density);
   p.stress_a[i] = {stress.xx, stress.yy, stress.zz, stress.xy};
   if constexpr (Form::artificial_stress) {
     const Sym3<Real> r = artificial_stress(stress, rho_new, artificial_stress_epsilon);
@@ -212,7 +210,7 @@ template <class Real, class Form, int kBlock>
 __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<Real> p, CellView cells, Form form,
                                                                    typename Form::Model::template Parameters<Real> material,
                                                                    Real dt, Real artificial_stress_epsilon,
-                                                                   StepScalars* scalars) {
+                                                                   BoundaryParameters<Real> boundary, StepScalars* scalars) {
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double plastic_work = 0;
   if (i < p.n && !tag_is_ghost(p.tag[i])) {
@@ -221,7 +219,7 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel(ParticleView<
     const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
     StrainRateSums<Real> sums;
     for_each_candidate(cells, i, [&](std::uint32_t j) { add_strain_rate_pair(p, i, xi, vi, j, form, support2, sums); });
-    plastic_work = finish_strain_rate<Form>(p, i, sums, material, dt, artificial_stress_epsilon);
+    plastic_work = finish_strain_rate<Form>(p, i, sums, material, dt, artificial_stress_epsilon, boundary);
   }
   block_add<kBlock>(plastic_work, &scalars->plastic_work);
 }
@@ -270,6 +268,7 @@ template <class Real, class Form, int kBlock>
 __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(ParticleView<Real> p, CellView cells, Form form,
                                                                         typename Form::Model::template Parameters<Real> material,
                                                                         Real dt, Real artificial_stress_epsilon,
+                                                                        BoundaryParameters<Real> boundary,
                                                                         StepScalars* scalars) {
   const unsigned lane = threadIdx.x & 31u;
   const std::uint32_t warp_first = blockIdx.x * kBlock + (threadIdx.x & ~31u);
@@ -295,8 +294,46 @@ __global__ void __launch_bounds__(kBlock) velocity_gradient_kernel_warp(Particle
   const std::uint32_t i = warp_first + lane;
   double plastic_work = 0;
   if (i < p.n && !tag_is_ghost(p.tag[i]))
-    plastic_work = finish_strain_rate<Form>(p, i, mine, material, dt, artificial_stress_epsilon);
+    plastic_work = finish_strain_rate<Form>(p, i, mine, material, dt, artificial_stress_epsilon, boundary);
   block_add<kBlock>(plastic_work, &scalars->plastic_work);
+}
+
+// ---------------------------------------------------------------------------------------
+// Between passes A and B, for a treatment whose boundary stress is extrapolated from the soil
+// (boundary/adami.hpp): one thread per owned wall or body particle sums its soil neighbours
+// (their stress after pass A), then writes sigma_w and R from it.
+
+template <class Real, class Form, int kBlock>
+__global__ void __launch_bounds__(kBlock) boundary_stress_kernel(ParticleView<Real> p, CellView cells, Form form,
+                                                                 Real artificial_stress_epsilon, Vec3<Real> gravity,
+                                                                 const BodyPose<Real>* poses) {
+  const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
+  if (i >= p.n) return;
+  const std::uint32_t tag = p.tag[i];
+  if (tag_is_ghost(tag) || tag_kind(tag) == kSoil) return;
+  const Real4<Real> xw = p.position_mass[i];
+  const Real support2 = form.kernel.support_radius() * form.kernel.support_radius();
+  ExtrapolationSums<Real> sums;
+  for_each_candidate(cells, i, [&](std::uint32_t j) {
+    if (tag_kind(p.tag[j]) != kSoil) return;
+    const Real4<Real> xs = p.position_mass[j];
+    const Vec3<Real> soil_minus_wall{xs.x - xw.x, xs.y - xw.y, xs.z - xw.z};
+    const Real r2 = norm2(soil_minus_wall);
+    if (r2 >= support2) return;
+    accumulate_extrapolation(sums, stress_of<Real>(p.stress_a[j], p.stress_b[j]), p.velocity_density[j].w,
+                             soil_minus_wall, form.kernel.value(math::sqrt(r2)));
+  });
+  const Vec3<Real> a_w = tag_kind(tag) == kBody ? poses[tag_body(tag)].acceleration : Vec3<Real>{};
+  const Sym3<Real> stress = extrapolated_stress(sums, gravity - a_w);
+  p.stress_a[i] = {stress.xx, stress.yy, stress.zz, stress.xy};
+  if constexpr (Form::artificial_stress) {
+    const Sym3<Real> r = artificial_stress(stress, p.velocity_density[i].w, artificial_stress_epsilon);
+    p.stress_b[i] = {stress.yz, stress.xz, r.xx, r.yy};
+    p.stress_c[i] = {r.zz, r.xy, r.yz, r.xz};
+  } else {
+    (void)artificial_stress_epsilon;
+    p.stress_b[i] = {stress.yz, stress.xz, Real(0), Real(0)};
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -376,16 +413,17 @@ __device__ inline void add_momentum_pair(const ParticleView<Real>& p, const Mome
   const Vec3<Real> x_ij{t.position_mass.x - xj.x, t.position_mass.y - xj.y, t.position_mass.z - xj.z};
   const Real r = math::sqrt(norm2(x_ij));
   bool tensile_j = false;
-  const MomentumPoint<Real> pj = load_point<Form>(p, j, xj, sound_speed, tensile_j);
+  MomentumPoint<Real> pj = load_point<Form>(p, j, xj, sound_speed, tensile_j);
   const Vec3<Real> grad_w = form.kernel.gradient_factor(r) * x_ij;
   // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
   const Real w = Form::artificial_stress && (t.tensile || tensile_j) ? form.kernel.value(r) : Real(0);
   const PairSide side_i{t.kind, t.body};
   const PairSide side_j = side_of(p, j);  // a load the compiler drops where the treatment ignores it
-  const MomentumPair<Real> pair =
-      momentum_pair<Real, Form::artificial_stress>(t.point, Boundary::presented(side_i, t.point, pj, side_j), xj.w, w,
-                                                   grad_w, prm);
-  sums.acceleration += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, xj.w);
+  MomentumPoint<Real> point_i = t.point;
+  Boundary::present(side_i, point_i, side_j, pj);
+  const MomentumPair<Real> pair = momentum_pair<Real, Form::artificial_stress>(point_i, pj, xj.w, w, grad_w, prm);
+  sums.acceleration +=
+      pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, t.position_mass.w, xj.w, prm);
   sums.viscous += pair.viscous_acceleration;
   sums.artificial_stress += pair.artificial_stress_acceleration;
 }
@@ -674,17 +712,19 @@ __global__ inline void map_indices_kernel(const std::uint32_t* where, const std:
 // ---------------------------------------------------------------------------------------
 // Diagnostics: energy and momentum sums in double.
 
-template <class Real, class Model, int kBlock>
+template <class Real, class Form, int kBlock>
 __global__ void __launch_bounds__(kBlock) energy_kernel(ParticleView<Real> p,
-                                                        typename Model::template Parameters<Real> material,
+                                                        typename Form::Model::template Parameters<Real> material,
                                                         Real gravity, EnergySums* sums) {
+  using Model = typename Form::Model;
   const std::uint32_t i = blockIdx.x * kBlock + threadIdx.x;
   double ke = 0, pe = 0, el = 0, px = 0, py = 0, pz = 0;
   if (i < p.n && !tag_is_ghost(p.tag[i])) {
     const Sym3<Real> s = stress_of<Real>(p.stress_a[i], p.stress_b[i]);
     const Real4<Real> x = p.position_mass[i], v = p.velocity_density[i];
     const double m = static_cast<double>(x.w);
-    el = m / static_cast<double>(v.w) * static_cast<double>(Model::elastic_energy(s, material));
+    if (boundary_stores_elastic_energy<typename Form::Boundary>() || tag_kind(p.tag[i]) == kSoil)
+      el = m / static_cast<double>(v.w) * static_cast<double>(Model::elastic_energy(s, material));
     if (tag_kind(p.tag[i]) == kSoil) {
       const double vx = v.x, vy = v.y, vz = v.z;
       const double v2 = vx * vx + vy * vy + vz * vz;

@@ -8,36 +8,45 @@
 
 #include "sph/particles/generate.hpp"
 #include "sph/reference/cpu_engine.hpp"
+#include "sph/scene/scene_enums.hpp"
 #include "test_scenes.hpp"
 #include "tolerances.hpp"
 
 namespace {
 
+// Under every boundary treatment (physics/boundary/): each one's pair forces are equal and
+// opposite (test_boundary_treatments.cpp), so the whole system conserves momentum however the
+// boundary's stress is made.
 TEST(Conservation, MomentumOfSoilBodyAndWallsInAnImpact) {
-  // A free (6-DOF) body hitting the bed obliquely while spinning, so that every component
-  // of the momentum and every pair kind (soil-soil, soil-body, soil-wall, body-wall) acts.
-  sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::free, {0.4, -0.2, -3.0});
-  scene.bodies[0].angular_velocity_rad_s = {0.0, 5.0, 20.0};
-  sph::reference::CpuEngineOptions options;
-  options.track_wall_reaction = true;
-  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene), options);
-  engine.release_bodies();
-  const sph::StepDiagnostics d0 = engine.diagnostics();
-  double force_scale = 0;
-  for (int s = 0; s < 150; ++s) {
-    engine.step();
-    force_scale = std::max(force_scale, sph::norm(engine.bodies()[0].force));
+  for (sph::BoundaryTreatment treatment : sph::enum_values<sph::BoundaryTreatment>()) {
+    SCOPED_TRACE(std::string("boundary_treatment ") + sph::to_string(treatment));
+    // A free (6-DOF) body hitting the bed obliquely while spinning, so that every component
+    // of the momentum and every pair kind (soil-soil, soil-body, soil-wall, body-wall) acts.
+    sph::Scene scene = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::free, {0.4, -0.2, -3.0});
+    scene.bodies[0].angular_velocity_rad_s = {0.0, 5.0, 20.0};
+    scene.numerics.boundary_treatment = treatment;
+    sph::reference::CpuEngineOptions options;
+    options.track_wall_reaction = true;
+    sph::reference::CpuEngine engine(scene, sph::generate_particles(scene), options);
+    engine.release_bodies();
+    const sph::StepDiagnostics d0 = engine.diagnostics();
+    double force_scale = 0;
+    for (int s = 0; s < 150; ++s) {
+      engine.step();
+      force_scale = std::max(force_scale, sph::norm(engine.bodies()[0].force));
+    }
+    const sph::StepDiagnostics d = engine.diagnostics();
+    ASSERT_GT(force_scale, 1.0) << "the body must have hit the soil";
+    // Change of momentum = impulse of gravity + impulse of the walls on the rest.
+    const sph::Vec3<double> residual = d.momentum - d0.momentum - d.gravity_impulse - d.wall_impulse;
+    // Scale: the impulses exchanged (force scale x time); round-off accumulates over ~1e5
+    // pair terms a step for 150 steps.
+    const double scale = force_scale * d.time_s + sph::norm(d0.momentum);
+    RecordProperty(std::string("momentum_residual_relative_") + sph::to_string(treatment),
+                   std::to_string(sph::norm(residual) / scale));
+    EXPECT_LT(sph::norm(residual) / scale, sph::test::kMomentumRoundOff)
+        << "residual " << residual.x << " " << residual.y << " " << residual.z;
   }
-  const sph::StepDiagnostics d = engine.diagnostics();
-  ASSERT_GT(force_scale, 1.0) << "the body must have hit the soil";
-  // Change of momentum = impulse of gravity + impulse of the walls on the rest.
-  const sph::Vec3<double> residual = d.momentum - d0.momentum - d.gravity_impulse - d.wall_impulse;
-  // Scale: the impulses exchanged (force scale x time); round-off accumulates over ~1e5
-  // pair terms a step for 150 steps.
-  const double scale = force_scale * d.time_s + sph::norm(d0.momentum);
-  RecordProperty("momentum_residual_relative", std::to_string(sph::norm(residual) / scale));
-  EXPECT_LT(sph::norm(residual) / scale, sph::test::kMomentumRoundOff)
-      << "residual " << residual.x << " " << residual.y << " " << residual.z;
 }
 
 TEST(Conservation, BodyForceEqualsMassTimesGMinusAcceleration) {

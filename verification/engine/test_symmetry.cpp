@@ -15,6 +15,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "compare.hpp"
 #include "sph/io/checkpoint_writer.hpp"
@@ -22,6 +23,7 @@
 #include "sph/reference/cpu_engine.hpp"
 #include "sph/reference/mirror_domain.hpp"
 #include "sph/run/engine_state.hpp"
+#include "sph/scene/scene_enums.hpp"
 #include "sph/scene/scene_loader.hpp"
 #include "test_scenes.hpp"
 #include "tolerances.hpp"
@@ -34,9 +36,11 @@ using sph::DomainSymmetry;
 
 /// The small footpad impact, fast enough for the lists to be rebuilt many times; with
 /// `hemisphere`, a hemisphere-nosed body instead of the cylinder.
-sph::Scene impact(DomainSymmetry symmetry, bool hemisphere = false) {
+sph::Scene impact(DomainSymmetry symmetry, bool hemisphere = false,
+                  sph::BoundaryTreatment treatment = sph::BoundaryTreatment::constitutive_points) {
   sph::Scene s = sph::test::small_impact(0.005, 0.05, sph::BodyMotion::vertical, {0.0, 0.0, -3.0});
   s.domain.symmetry = symmetry;
+  s.numerics.boundary_treatment = treatment;
   if (hemisphere) {
     s.bodies[0].shape = sph::BodyShape::hemisphere_nosed;
     s.bodies[0].height_m = 0.05;
@@ -56,8 +60,9 @@ struct SymmetryRun {
   sph::StepDiagnostics diagnostics;
 };
 
-SymmetryRun run(DomainSymmetry symmetry, double duration, bool hemisphere = false) {
-  const sph::Scene scene = impact(symmetry, hemisphere);
+SymmetryRun run(DomainSymmetry symmetry, double duration, bool hemisphere = false,
+                sph::BoundaryTreatment treatment = sph::BoundaryTreatment::constitutive_points) {
+  const sph::Scene scene = impact(symmetry, hemisphere, treatment);
   SymmetryRun r;
   r.initial = sph::generate_particles(scene);
   sph::reference::CpuEngine engine(scene, r.initial);
@@ -73,18 +78,21 @@ SymmetryRun run(DomainSymmetry symmetry, double duration, bool hemisphere = fals
   return r;
 }
 
-void expect_symmetric_runs_give_the_full_one(bool hemisphere) {
+void expect_symmetric_runs_give_the_full_one(bool hemisphere,
+                                             sph::BoundaryTreatment treatment = sph::BoundaryTreatment::constitutive_points,
+                                             std::vector<DomainSymmetry> symmetries = {DomainSymmetry::half,
+                                                                                       DomainSymmetry::quarter}) {
   const double duration = 0.006;
-  const SymmetryRun full = run(DomainSymmetry::none, duration, hemisphere);
+  const SymmetryRun full = run(DomainSymmetry::none, duration, hemisphere, treatment);
   std::map<Place, std::size_t> full_index;  // initial place -> index in full.final_state
   for (std::size_t k = 0; k < full.final_state.size(); ++k) {
     const auto i = static_cast<std::size_t>(full.final_state.id[k]);
     full_index[place_of(full.initial.x[i], full.initial.y[i], full.initial.z[i])] = k;
   }
   ASSERT_GT(full.peak_force, 10.0);
-  for (DomainSymmetry symmetry : {DomainSymmetry::half, DomainSymmetry::quarter}) {
+  for (DomainSymmetry symmetry : symmetries) {
     SCOPED_TRACE(std::string("domain.symmetry ") + sph::to_string(symmetry));
-    const SymmetryRun part = run(symmetry, duration, hemisphere);
+    const SymmetryRun part = run(symmetry, duration, hemisphere, treatment);
     const double factor = symmetry == DomainSymmetry::half ? 2.0 : 4.0;
     EXPECT_NEAR(static_cast<double>(part.initial.size()) * factor, static_cast<double>(full.initial.size()),
                 0.02 * static_cast<double>(full.initial.size()))
@@ -131,6 +139,17 @@ TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRun) { expect_symmetric_ru
 
 TEST(Symmetry, HalfAndQuarterDomainsGiveTheFullDomainsRunForAHemisphereNose) {
   expect_symmetric_runs_give_the_full_one(true);
+}
+
+// Every other boundary treatment (issue 17 item 1): the quarter domain still gives the full
+// domain's run, the extrapolated boundary stress (adami) included, which needs the ghosts
+// refreshed once more between passes A and B.
+TEST(Symmetry, QuarterDomainGivesTheFullDomainsRunUnderEveryBoundaryTreatment) {
+  for (sph::BoundaryTreatment t : sph::enum_values<sph::BoundaryTreatment>()) {
+    if (t == sph::BoundaryTreatment::constitutive_points) continue;  // the tests above
+    SCOPED_TRACE(std::string("boundary_treatment ") + sph::to_string(t));
+    expect_symmetric_runs_give_the_full_one(false, t, {DomainSymmetry::quarter});
+  }
 }
 
 TEST(Symmetry, GhostsAreTheMirrorImagesOfTheirSourcesAndCoverTheSearchRadius) {

@@ -138,6 +138,9 @@ ParticleSet generate_particles(const Scene& scene) {
   const double g = scene.numerics.gravity_m_s2;
   const double z_surface = static_cast<double>(l.nz) * l.dp;
   const double k0 = resolved_k0(scene);
+  const BoundaryParameters<double> boundary = boundary_parameters(scene);
+  const bool eos_boundary = with_boundary_treatment(
+      scene.numerics.boundary_treatment, [](auto b) { return boundary_stress_from_density<decltype(b)>(); });
 
   ParticleSet p;
   p.reserve(counts.total());
@@ -149,6 +152,13 @@ ParticleSet generate_particles(const Scene& scene) {
     p.szz.back() = szz;
     p.sxx.back() = k0 * szz;
     p.syy.back() = k0 * szz;
+    // A boundary whose stress is -p(rho) I (boundary/dynamic_pressure.hpp) starts at the
+    // pressure of that stress, -tr(sigma)/3, through its density.
+    if (kind != ParticleKind::soil && eos_boundary) {
+      const double pressure = -(1.0 + 2.0 * k0) * szz / 3.0;
+      p.density.back() = boundary_density_at_pressure(pressure, boundary);
+      p.sxx.back() = p.syy.back() = p.szz.back() = -boundary_pressure(p.density.back(), boundary);
+    }
   });
   for (std::size_t bi = 0; bi < scene.bodies.size(); ++bi) {
     const BodyParams& b = scene.bodies[bi];

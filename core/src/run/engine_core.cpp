@@ -21,10 +21,15 @@ EngineCore::EngineCore(const Scene& scene)
                                  ? std::sqrt(scene.material.youngs_modulus_pa / scene.material.density_kg_m3)
                                  : sound_speed_),
       runaway_speed_(resolved_runaway_speed(scene)),
+      boundary_parameters_(sph::boundary_parameters(scene)),
       planes_(sph::mirror_planes(scene)) {
   const double z_surface = bed_surface_z(scene);
   for (const BodyParams& b : scene.bodies)
     bodies_.push_back(make_host_rigid_body(b, z_surface, 1.0 / planes_.domain_factor()));
+}
+
+Vec3<double> EngineCore::body_acceleration(std::size_t b) const {
+  return linear_acceleration(bodies_[b].state, bodies_[b].force, Vec3<double>{0.0, 0.0, -gravity_});
 }
 
 double EngineCore::begin_step(double speed_max2, double accel_max2, double time_limit) {

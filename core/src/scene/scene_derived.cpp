@@ -31,6 +31,12 @@ DruckerPragerMaterial<double> derived_material(const Scene& scene) {
                              m.cohesion_pa, deg_to_rad(m.dilatancy_angle_deg), m.dp_matching);
 }
 
+BoundaryParameters<double> boundary_parameters(const Scene& scene) {
+  const double rho0 = scene.material.density_kg_m3;
+  const double c_p = DruckerPragerModel::wave_speed(derived_material(scene), rho0);
+  return {rho0, c_p * c_p, {0.0, 0.0, -scene.numerics.gravity_m_s2}};
+}
+
 /// SPEC.md section 1, "Initial state": Jaky K0 = 1 - sin(phi) (default), or the elastic
 /// oedometric ratio nu / (1 - nu), or a value given in the scene.
 double resolved_k0(const Scene& scene) {

@@ -32,6 +32,9 @@ const char* to_string(ConstitutiveModel v) {
 const char* to_string(BoundaryTreatment v) {
   switch (v) {
     case BoundaryTreatment::constitutive_points: return ConstitutivePoints::name;
+    case BoundaryTreatment::adami: return AdamiBoundary::name;
+    case BoundaryTreatment::mirror: return MirrorBoundary::name;
+    case BoundaryTreatment::dynamic_pressure: return DynamicPressureBoundary::name;
   }
   return "?";
 }
@@ -122,7 +125,8 @@ const std::vector<ConstitutiveModel>& enum_values<ConstitutiveModel>() {
 }
 template <>
 const std::vector<BoundaryTreatment>& enum_values<BoundaryTreatment>() {
-  static const std::vector<BoundaryTreatment> v{BoundaryTreatment::constitutive_points};
+  static const std::vector<BoundaryTreatment> v{BoundaryTreatment::constitutive_points, BoundaryTreatment::adami,
+                                                 BoundaryTreatment::mirror, BoundaryTreatment::dynamic_pressure};
   return v;
 }
 template <>

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sph/bodies/host_rigid_body.hpp"
+#include "sph/physics/boundary/boundary_rules.hpp"
 #include "sph/run/engine.hpp"
 #include "sph/run/engine_state.hpp"
 #include "sph/run/pair_term_work.hpp"
@@ -35,6 +36,11 @@ class EngineCore {
   /// numerics.viscosity_sound_speed: bar.
   double viscosity_sound_speed() const { return viscosity_sound_speed_; }
   double runaway_speed() const { return runaway_speed_; }
+  /// rho0, c_p^2 and g for the boundary treatment (physics/boundary/boundary_rules.hpp).
+  const BoundaryParameters<double>& boundary_parameters() const { return boundary_parameters_; }
+  /// Body b's linear acceleration F/M + g under its motion, from the last force pass (the
+  /// wall acceleration a_w of boundary/adami.hpp).
+  Vec3<double> body_acceleration(std::size_t b) const;
   /// The coming step's dt: min(C h / (c_s + |v|max), f sqrt(h / |a|max)), where |a|max also
   /// covers each body's linear acceleration |F/M + g|, cut so that the step ends at time_limit
   /// when it would pass it. `speed_max2` and `accel_max2` are the engine's particle maxima
@@ -110,6 +116,7 @@ class EngineCore {
  private:
   double gravity_ = 0, h_ = 0, cfl_ = 0, force_factor_ = 0, settling_damping_per_s_ = 0;
   double sound_speed_ = 0, viscosity_sound_speed_ = 0, runaway_speed_ = 0;
+  BoundaryParameters<double> boundary_parameters_;
   double time_ = 0, dt_ = 0, time_limit_ = 0;
   bool last_ = false, settling_ = false;
   std::int64_t step_ = 0;

@@ -151,6 +151,8 @@ FormulationTerms formulation_terms(const Scene& scene, bool specialise = true);
 /// The mirror planes of domain.symmetry (sph/physics/symmetry.hpp): x = Lx/2, and y = Ly/2 for
 /// a quarter; none for symmetry none.
 MirrorPlanes<double> mirror_planes(const Scene& scene);
+/// rho0, c_p^2 and gravity for the boundary treatment (physics/boundary/boundary_rules.hpp).
+BoundaryParameters<double> boundary_parameters(const Scene& scene);
 /// K0 resolved from the rule.
 double resolved_k0(const Scene& scene);
 /// The watchdog's speed bound (m/s): run.runaway_speed_m_s, or for 0, 100 times the signal speed

@@ -7,7 +7,11 @@
 // and a case below, and both engines, the GPU-against-CPU test and the scene reader pick it up.
 #include <cstdint>
 
+#include "sph/physics/boundary/adami.hpp"
 #include "sph/physics/boundary/constitutive_points.hpp"
+#include "sph/physics/boundary/dynamic_pressure.hpp"
+#include "sph/physics/boundary/mirror.hpp"
+#include "sph/physics/boundary/stress_update.hpp"
 #include "sph/physics/constitutive/drucker_prager_model.hpp"
 #include "sph/physics/kernels.hpp"
 
@@ -16,6 +20,9 @@ namespace sph {
 /// numerics.boundary_treatment: what wall and body particles present to the soil.
 enum class BoundaryTreatment : std::uint8_t {
   constitutive_points,  ///< boundary/constitutive_points.hpp (the paper's)
+  adami,                ///< boundary/adami.hpp (extrapolated from the soil, no memory)
+  mirror,               ///< boundary/mirror.hpp (the soil particle's own stress)
+  dynamic_pressure,     ///< boundary/dynamic_pressure.hpp (DualSPHysics: pressure from density)
 };
 
 /// material.constitutive_model.
@@ -46,6 +53,9 @@ struct FormulationTerms {
 template <class F>
 decltype(auto) with_boundary_treatment(BoundaryTreatment b, F&& f) {
   switch (b) {
+    case BoundaryTreatment::adami: return f(AdamiBoundary{});
+    case BoundaryTreatment::mirror: return f(MirrorBoundary{});
+    case BoundaryTreatment::dynamic_pressure: return f(DynamicPressureBoundary{});
     case BoundaryTreatment::constitutive_points:
     default: return f(ConstitutivePoints{});
   }

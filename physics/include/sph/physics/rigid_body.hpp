@@ -52,6 +52,19 @@ template <class T> SPH_HD Vec3<T> point_velocity(const RigidBodyState<T>& b, Vec
   return b.velocity + cross(b.angular_velocity, r - b.position);
 }
 
+/// The body's linear acceleration dV/dt = F/M + g under its motion (Eq. 27): zero for a fixed
+/// or prescribed body, along z only for a vertical one.
+template <class T>
+SPH_HD Vec3<T> linear_acceleration(const RigidBodyState<T>& b, Vec3<T> force, Vec3<T> gravity) {
+  if (b.motion == BodyMotion::fixed || b.motion == BodyMotion::prescribed) return Vec3<T>{};
+  Vec3<T> acc = (T(1) / b.mass) * force + gravity;
+  if (b.motion == BodyMotion::vertical) {
+    acc.x = T(0);
+    acc.y = T(0);
+  }
+  return acc;
+}
+
 /// Half kick: V += dt/2 (F/M + g), Omega += dt/2 I^-1 (tau - Omega x I Omega), Eqs. (27)-(28).
 /// `force` and `torque` are the soil's (and walls') action on the body, about R0, world frame.
 template <class T>
@@ -62,12 +75,7 @@ SPH_HD void kick(RigidBodyState<T>& b, Vec3<T> force, Vec3<T> torque, Vec3<T> gr
     return;
   }
   if (b.motion == BodyMotion::prescribed) return;
-  Vec3<T> acc = (T(1) / b.mass) * force + gravity;
-  if (b.motion == BodyMotion::vertical) {
-    acc.x = T(0);
-    acc.y = T(0);
-  }
-  b.velocity += half_dt * acc;
+  b.velocity += half_dt * linear_acceleration(b, force, gravity);
   if (b.motion == BodyMotion::vertical) {
     b.velocity.x = T(0);
     b.velocity.y = T(0);

@@ -173,6 +173,12 @@ class CpuEngine final : public Engine {
   void build_list_from_built_positions();
   void pass_velocity_gradient(double dt);
   void pass_momentum();
+  /// The boundary particles' stress from their soil neighbours, between passes A and B, for a
+  /// treatment that extrapolates it (physics/boundary/adami.hpp); then their ghosts again.
+  void pass_boundary_stress();
+  bool extrapolates_boundary_stress() const;
+  /// Whether boundary particles' elastic energy counts (boundary_stores_elastic_energy).
+  bool boundary_elastic_energy_ = true;
   void reduce_body_forces();
   void kick(double half_dt, bool closing);
   void save_particle_state(StateRecord& r) const;

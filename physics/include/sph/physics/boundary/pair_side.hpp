@@ -11,7 +11,7 @@ struct PairSide {
   std::uint8_t kind;  ///< ParticleKind as stored
   std::int32_t body;  ///< body index of a body particle, -1 otherwise
 
-  SPH_HD bool is(ParticleKind k) const { return kind == static_cast<std::uint8_t>(k); }
+  SPH_HD constexpr bool is(ParticleKind k) const { return kind == static_cast<std::uint8_t>(k); }
 };
 
 }  // namespace sph
