@@ -30,7 +30,8 @@ From each run directory (summary.json, scene.resolved.yaml, timeseries.csv):
   (snapshots/snapshot_*.h5), how far the plastic zone reached in it: the largest distance from
   the plate's axis and the largest depth below the surface of a soil particle with plastic
   strain >= 1 % and >= 10 %, and of one moving faster than 10 % of the plate's speed;
-With several runs: each run's p_s and peak relative to the slowest run's (speed sensitivity).
+With several runs (speed sensitivity): each run's p at common settlements (1, 2, 3, 4, 5, 8.3,
+12, 15 mm, window means) and relative to the slowest run's where both reach it.
 Prints a Markdown table; --json writes everything; --csv-dir writes s, p per run; --plot a PNG.
 Exit status 0, 2 for a run that cannot be read (the message names the file).
 """
@@ -76,7 +77,8 @@ def smoothed(s, p, window_m):
 
 
 def mean_near(s, p, at, window_m):
-    """Mean of p over the rows with |s - at| <= window/2 (NaN when none or out of range)."""
+    """Mean of p over the rows with |s - at| <= window/2 (NaN when none or beyond the last
+    row; one-sided within half a window of the curve's ends)."""
     if not len(s) or at > s[-1] + 1e-12:
         return float("nan"), 0
     sel = np.abs(np.asarray(s) - at) <= 0.5 * window_m + 1e-15
@@ -243,17 +245,32 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
     return out
 
 
-def compare_speeds(results):
-    """Each run's reference pressure and peak relative to the slowest run's."""
+COMPARE_SETTLEMENTS_M = (0.001, 0.002, 0.003, 0.004, 0.005, 0.0083, 0.012, 0.015)
+
+
+def compare_speeds(results, settlements_m=COMPARE_SETTLEMENTS_M):
+    """The runs' pressures (window means) at common settlements, and each run's relative to the
+    slowest run's where both reach it; the reference pressures and peaks likewise."""
     if len(results) < 2:
         return None
     base = min(results, key=lambda r: r["speed_m_s"])
+
+    def at(r, z):
+        return mean_near(np.asarray(r["curve"]["settlement_m"]), np.asarray(r["curve"]["pressure_pa"]),
+                         z, r["window_m"])[0]
+
+    def rel(x, y):
+        return x / y - 1.0 if math.isfinite(x) and math.isfinite(y) and y != 0 else float("nan")
+    base_p = [at(base, z) for z in settlements_m]
     rows = []
     for r in sorted(results, key=lambda r: r["speed_m_s"]):
+        pz = [at(r, z) for z in settlements_m]
         rows.append({"scene": r["scene"], "speed_m_s": r["speed_m_s"],
-                     "reference_relative": r["reference"]["pressure_pa"] / base["reference"]["pressure_pa"] - 1.0,
-                     "peak_relative": r["peak"]["pressure_pa"] / base["peak"]["pressure_pa"] - 1.0})
-    return {"slowest": base["scene"], "runs": rows}
+                     "max_settlement_m": r["max_settlement_m"], "pressure_pa": pz,
+                     "relative_to_slowest": [rel(x, y) for x, y in zip(pz, base_p)],
+                     "reference_relative": rel(r["reference"]["pressure_pa"], base["reference"]["pressure_pa"]),
+                     "peak_relative": rel(r["peak"]["pressure_pa"], base["peak"]["pressure_pa"])})
+    return {"slowest": base["scene"], "settlements_m": list(settlements_m), "runs": rows}
 
 
 def markdown(results, speeds):
@@ -304,12 +321,21 @@ def markdown(results, speeds):
             lines.append(f"last snapshot ({z['snapshot']}, t = {z['time_s'] * 1e3:.1f} ms): " + "; ".join(parts))
             lines.append("")
     if speeds:
-        lines.append(f"Speed sensitivity (relative to {speeds['slowest']}):")
+        zs = speeds["settlements_m"]
+        lines.append(f"Speed sensitivity: p (kPa, mean over the window) at each settlement; in brackets relative to {speeds['slowest']}:")
         lines.append("")
-        lines.append("| run | v (m/s) | p at s_ref | peak |")
-        lines.append("|---|---|---|---|")
+        lines.append("| run | v (m/s) | " + " | ".join(f"s = {z * 1e3:g} mm" for z in zs) + " |")
+        lines.append("|---|---|" + "---|" * len(zs))
         for row in speeds["runs"]:
-            lines.append(f"| {row['scene']} | {row['speed_m_s']:g} | {100 * row['reference_relative']:+.1f} % | {100 * row['peak_relative']:+.1f} % |")
+            cells = []
+            for pz, rz in zip(row["pressure_pa"], row["relative_to_slowest"]):
+                if not math.isfinite(pz):
+                    cells.append("-")
+                elif math.isfinite(rz) and row["scene"] != speeds["slowest"]:
+                    cells.append(f"{pz / 1e3:.1f} ({100 * rz:+.0f} %)")
+                else:
+                    cells.append(f"{pz / 1e3:.1f}")
+            lines.append(f"| {row['scene']} | {row['speed_m_s']:g} | " + " | ".join(cells) + " |")
         lines.append("")
     return "\n".join(lines)
 

@@ -172,14 +172,31 @@ class Theory(unittest.TestCase):
         self.assertAlmostEqual(r["embedment_slope_pa_per_m"]["terzaghi"], g * bc.factors(30.0)["n_q"], places=6)
 
     def test_two_speeds(self):
-        slow = bearing.analyse_run(write_plate_run(self.root, "slow", linear(), v=0.05))
+        slow = bearing.analyse_run(write_plate_run(self.root, "slow", linear(), v=0.05, s_end=0.005))
         fast = bearing.analyse_run(write_plate_run(self.root, "fast", lambda s: 1.1 * linear()(s), v=0.1))
         cmp_ = bearing.compare_speeds([fast, slow])
         self.assertEqual(cmp_["slowest"], "slow")
-        self.assertAlmostEqual(cmp_["runs"][0]["reference_relative"], 0.0, places=12)
-        self.assertAlmostEqual(cmp_["runs"][1]["reference_relative"], 0.1, places=9)
-        self.assertAlmostEqual(cmp_["runs"][1]["peak_relative"], 0.1, places=9)
+        zs = cmp_["settlements_m"]
+        slow_row, fast_row = cmp_["runs"]
+        self.assertEqual(slow_row["scene"], "slow")
+        for z, p_slow, p_fast, r in zip(zs, slow_row["pressure_pa"], fast_row["pressure_pa"],
+                                        fast_row["relative_to_slowest"]):
+            # the window is one-sided at a curve's end: the mean at 15 mm is p(14.75 mm)
+            z_mean = z if z <= 0.0145 else 0.5 * (z - 0.0005 + 0.015)
+            self.assertAlmostEqual(p_fast, 1.1 * (40e3 + 1.5e6 * z_mean), delta=1e-3)
+            if z <= 0.0045:  # the slow run's window reaches only 5 mm: +-0.5 mm inside it
+                self.assertAlmostEqual(p_slow, 40e3 + 1.5e6 * z, delta=1e-3)
+                self.assertAlmostEqual(r, 0.1, places=9)
+            elif z > 0.005:
+                self.assertTrue(math.isnan(p_slow))
+                self.assertTrue(math.isnan(r))
+        self.assertTrue(math.isnan(fast_row["reference_relative"]))  # slow never reaches 0.1 B
+        # both maxima at their curve's end, one-sided means: p(s_end - 0.25 mm)
+        self.assertAlmostEqual(fast_row["peak_relative"],
+                               1.1 * (40e3 + 1.5e6 * 0.01475) / (40e3 + 1.5e6 * 0.00475) - 1, delta=1e-6)
         self.assertIsNone(bearing.compare_speeds([slow]))
+        text = bearing.markdown([slow, fast], cmp_)
+        self.assertIn("(+10 %)", text)
 
 
 class Cli(unittest.TestCase):
