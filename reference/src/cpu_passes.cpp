@@ -100,6 +100,8 @@ void CpuEngine::pass_momentum() {
     prm.viscosity_beta = scene_.numerics.viscosity_beta;
     prm.artificial_stress_exponent = scene_.numerics.artificial_stress_exponent;
     prm.inv_w_dp = 1.0 / kernel.value(dp_);
+    prm.repulsion_strength = scene_.numerics.boundary_repulsion_strength_m2_s2;
+    prm.repulsion_range = scene_.numerics.boundary_repulsion_range_dp * dp_;
     std::vector<MomentumRecord>& records = momentum_records_;
     records.resize(n);
 #pragma omp parallel for schedule(static)

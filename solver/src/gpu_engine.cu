@@ -332,6 +332,8 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
     prm.viscosity_beta = static_cast<Real>(scene_.numerics.viscosity_beta);
     prm.artificial_stress_exponent = static_cast<Real>(scene_.numerics.artificial_stress_exponent);
     prm.inv_w_dp = Real(1) / form.kernel.value(static_cast<Real>(dp_));
+    prm.repulsion_strength = static_cast<Real>(scene_.numerics.boundary_repulsion_strength_m2_s2);
+    prm.repulsion_range = static_cast<Real>(scene_.numerics.boundary_repulsion_range_dp * dp_);
     auto* pass_b = options_.force_loop == NeighbourLoop::warp_per_particle ? momentum_kernel_warp<Real, Form, kBlock>
                                                                            : momentum_kernel<Real, Form, kBlock>;
     const double runaway = core_.runaway_speed();

@@ -433,6 +433,25 @@ TEST(SceneCrossField, SymmetryPlanes) {
                 "bodies[0].pad_offsets_m[2]", "has no mirror image across the y plane");
 }
 
+// Issue 17 item 1: the boundary treatment and the repulsive layer are scene choices.
+TEST(SceneCrossField, BoundaryTreatmentAndRepulsiveLayer) {
+  const Scene d = load_scene_from_string(kMinimal, "t");
+  EXPECT_EQ(d.numerics.boundary_treatment, BoundaryTreatment::constitutive_points);
+  EXPECT_EQ(d.numerics.boundary_repulsion_strength_m2_s2, 0.0) << "off by default";
+  const std::string adami =
+      with("  particle_spacing_m: 0.005\n", "  particle_spacing_m: 0.005\n  boundary_treatment: adami\n"
+           "  boundary_repulsion: {strength_m2_s2: 16, range_dp: 1.0}\n");
+  const Scene a = load_scene_from_string(adami, "t");
+  EXPECT_EQ(a.numerics.boundary_treatment, BoundaryTreatment::adami);
+  EXPECT_EQ(a.numerics.boundary_repulsion_strength_m2_s2, 16.0);
+  expect_single(with("boundary_treatment: adami", "boundary_treatment: ghost", adami), "numerics.boundary_treatment",
+                "allowed: constitutive_points | adami | mirror | dynamic_pressure");
+  expect_single(with("range_dp: 1.0", "range_dp: 4.0", adami), "numerics.boundary_repulsion.range_dp",
+                "(2 x smoothing_length_ratio)");
+  expect_single(with("strength_m2_s2: 16", "strength_m2_s2: -1", adami), "numerics.boundary_repulsion.strength_m2_s2",
+                "strength_m2_s2");
+}
+
 // Issue 17 item 2: the viscosity's sound speed and the initial stress are scene choices.
 TEST(SceneCrossField, ViscositySoundSpeedAndInitialStress) {
   const Scene d = load_scene_from_string(kMinimal, "t");

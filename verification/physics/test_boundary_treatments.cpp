@@ -42,10 +42,12 @@ MomentumPoint<double> random_point(std::mt19937& rng, Vec3<double> where) {
 /// |m_i a_ij|.
 template <class Boundary>
 Vec3<double> net_pair_force(double& scale, PairSide si, const MomentumPoint<double>& pi, double mi, PairSide sj,
-                            const MomentumPoint<double>& pj, double mj) {
+                            const MomentumPoint<double>& pj, double mj, double repulsion_strength) {
   const double h = 0.0034;
   const sph::HyperbolicKernel<double> kernel(h);
   sph::MomentumParameters<double> prm{h, 1.0, 1.0, 2.55, 1.0 / kernel.value(0.002)};
+  prm.repulsion_strength = repulsion_strength;
+  prm.repulsion_range = 0.002;  // dp: the pair below sits at r = 1.98 mm, inside it
   const Vec3<double> x_ij = pi.position - pj.position;
   const double r = std::sqrt(sph::norm2(x_ij));
   MomentumPoint<double> a_i = pi, a_j = pj;  // i the target
@@ -66,6 +68,7 @@ TEST(BoundaryTreatments, PairForcesAreEqualAndOppositeForEveryTreatmentAndPairKi
     sph::with_boundary_treatment(t, [&](auto b) {
       using Boundary = decltype(b);
       SCOPED_TRACE(Boundary::name);
+      for (double repulsion : {0.0, 16.0})
       for (auto [ki, kj] : {std::pair{ParticleKind::soil, ParticleKind::body},
                             std::pair{ParticleKind::soil, ParticleKind::wall},
                             std::pair{ParticleKind::soil, ParticleKind::soil},
@@ -74,13 +77,32 @@ TEST(BoundaryTreatments, PairForcesAreEqualAndOppositeForEveryTreatmentAndPairKi
         const MomentumPoint<double> pj = random_point(rng, {0.0011, -0.0007, 0.0015});
         double scale = 0;
         const Vec3<double> net = net_pair_force<Boundary>(scale, side(ki, ki == ParticleKind::body ? 0 : -1), pi, 0.0136,
-                                                          side(kj, kj == ParticleKind::body ? 0 : -1), pj, 0.0121);
+                                                          side(kj, kj == ParticleKind::body ? 0 : -1), pj, 0.0121,
+                                                          repulsion);
         const bool mirror_without_soil = std::string(Boundary::name) == "mirror" && ki != ParticleKind::soil;
         if (!mirror_without_soil) EXPECT_GT(scale, 0.0) << "the pair must exert a force";  // (mirror: no stress there)
-        EXPECT_LE(sph::norm(net), kRoundOff * scale) << "kinds " << int(ki) << " " << int(kj);
+        EXPECT_LE(sph::norm(net), kRoundOff * scale) << "kinds " << int(ki) << " " << int(kj) << ", repulsion " << repulsion;
       }
     });
   }
+}
+
+// Bui et al. (2008) Eq. 37: pushes soil and boundary apart inside r0, nothing beyond it or
+// between two soil particles; equal and opposite for unequal masses.
+TEST(BoundaryTreatments, RepulsiveLayerPushesApartOnlyInsideItsRangeAndOnlySoilFromBoundary) {
+  const PairSide soil = side(ParticleKind::soil), wall = side(ParticleKind::wall);
+  const double r0 = 0.002, d = 16.0, mi = 0.01, mj = 0.03;
+  const Vec3<double> x_ij{0.0, 0.0, 0.0015};  // i above j
+  const Vec3<double> a = sph::repulsive_acceleration(soil, wall, x_ij, 0.0015, mi, mj, d, r0);
+  const double q = r0 / 0.0015;
+  EXPECT_NEAR(a.z, d * (std::pow(q, 12) - std::pow(q, 4)) / 0.0015 * 2.0 * mj / (mi + mj), 1e-9 * a.z);
+  EXPECT_GT(a.z, 0.0) << "pushes i away from j";
+  const Vec3<double> b = sph::repulsive_acceleration(wall, soil, -1.0 * x_ij, 0.0015, mj, mi, d, r0);
+  EXPECT_NEAR(mi * a.z + mj * b.z, 0.0, 1e-12 * mi * a.z);
+  EXPECT_EQ(sph::repulsive_acceleration(soil, wall, x_ij, r0, mi, mj, d, r0).z, 0.0) << "zero at r0 (the lattice)";
+  EXPECT_EQ(sph::repulsive_acceleration(soil, wall, x_ij, 0.0025, mi, mj, d, r0).z, 0.0) << "beyond r0";
+  EXPECT_EQ(sph::repulsive_acceleration(soil, soil, x_ij, 0.0015, mi, mj, d, r0).z, 0.0) << "soil-soil";
+  EXPECT_EQ(sph::repulsive_acceleration(soil, wall, x_ij, 0.0015, mi, mj, 0.0, r0).z, 0.0) << "off";
 }
 
 TEST(BoundaryTreatments, MirrorPresentsTheSoilParticlesOwnStressOnBothSides) {

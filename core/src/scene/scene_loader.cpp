@@ -354,7 +354,12 @@ void read_numerics(Reader& r, const YAML::Node& node, const std::string& path, N
                    }),
            r.num("gravity_m_s2", n.gravity_m_s2), r.enum_field("neighbour_search", n.neighbour_search),
            r.enum_field("boundary_treatment", n.boundary_treatment),
-           r.enum_field("viscosity_sound_speed", n.viscosity_sound_speed)});
+           r.enum_field("viscosity_sound_speed", n.viscosity_sound_speed),
+           r.block("boundary_repulsion", false,
+                   [&](const YAML::Node& v, const std::string& k) {
+                     r.visit(v, k, {r.num("strength_m2_s2", n.boundary_repulsion_strength_m2_s2),
+                                    r.num("range_dp", n.boundary_repulsion_range_dp)});
+                   })});
 }
 
 void read_initial_state(Reader& r, const YAML::Node& node, const std::string& path, InitialStateParams& p) {

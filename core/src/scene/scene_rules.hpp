@@ -38,6 +38,7 @@ inline constexpr Bound kForceFactor = left_open(0, 10);
 inline constexpr Bound kViscosity = closed(0, 10);
 inline constexpr Bound kStressEpsilon = closed(0, 1);
 inline constexpr Bound kStressExponent = left_open(0, 10);
+inline constexpr Bound kRepulsionStrength = closed(0, 1e8);  // m^2/s^2: D ~ v_max^2 (Bui et al. 2008)
 inline constexpr Bound kGravity = closed(0, 100);
 // initial_state
 inline constexpr Bound kK0 = closed(0, 2);

@@ -257,6 +257,10 @@ void check_fields(Checker& c, const Scene& s) {
   c.range("numerics.artificial_stress.epsilon", n.artificial_stress_epsilon, kStressEpsilon);
   c.range("numerics.artificial_stress.exponent", n.artificial_stress_exponent, kStressExponent);
   c.range("numerics.gravity_m_s2", n.gravity_m_s2, kGravity);
+  c.range("numerics.boundary_repulsion.strength_m2_s2", n.boundary_repulsion_strength_m2_s2, kRepulsionStrength);
+  // r0 inside the kernel support 2h: the pair loops see no farther.
+  c.range("numerics.boundary_repulsion.range_dp", n.boundary_repulsion_range_dp,
+          left_open(0, 2.0 * n.smoothing_length_ratio), " (2 x smoothing_length_ratio)");
 
   const InitialStateParams& is = s.initial_state;
   if (is.k0_rule == K0Rule::value) c.range("initial_state.k0", is.k0_value, kK0, ", or jaky, or elastic");

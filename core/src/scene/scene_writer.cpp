@@ -131,6 +131,8 @@ std::string resolved_scene_yaml(const Scene& s) {
   w.text("neighbour_search", to_string(n.neighbour_search));
   w.text("boundary_treatment", to_string(n.boundary_treatment));
   w.text("viscosity_sound_speed", to_string(n.viscosity_sound_speed));
+  w.pair("boundary_repulsion", "strength_m2_s2", n.boundary_repulsion_strength_m2_s2, "range_dp",
+         n.boundary_repulsion_range_dp);
   w.out << YAML::EndMap;
 
   w.key("initial_state");

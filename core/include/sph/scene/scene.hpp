@@ -48,6 +48,10 @@ struct NumericsParams {
   NeighbourSearch neighbour_search = NeighbourSearch::cell_list;
   BoundaryTreatment boundary_treatment = BoundaryTreatment::constitutive_points;  ///< physics/formulation.hpp
   ViscositySoundSpeed viscosity_sound_speed = ViscositySoundSpeed::p_wave;
+  /// The repulsive layer on soil-boundary pairs (physics/boundary/repulsive_layer.hpp, Bui et al.
+  /// 2008): D (m^2/s^2; 0: none) and its range r0 in particle spacings.
+  double boundary_repulsion_strength_m2_s2 = 0.0;
+  double boundary_repulsion_range_dp = 1.0;
 };
 
 /// Lateral earth-pressure coefficient of the geostatic initial state.

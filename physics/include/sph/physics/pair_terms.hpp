@@ -33,6 +33,8 @@ struct MomentumParameters {
   T viscosity_alpha, viscosity_beta;
   T artificial_stress_exponent;  ///< n of F_ij^n
   T inv_w_dp;                     ///< 1 / W(dp, h)
+  T repulsion_strength = T(0);    ///< D of the repulsive layer (m^2/s^2; boundary/repulsive_layer.hpp), 0: none
+  T repulsion_range = T(0);       ///< its r0 (m)
 };
 
 /// Result of one pair evaluation for particle i. The two power terms, times m_i, are the

@@ -12,11 +12,13 @@
 //                                   (MomentumPoint, changed in place); it must treat (i, j) and
 //                                   (j, i) alike, so that m_i a_ij = -m_j a_ji still holds
 //   stress_source(i)                where i's stress comes from (BoundaryStress below)
-//   extra_acceleration(i, j, x_ij, r, m_i, m_j, prm)  a pair term of its own on i (the repulsive
-//                                   layer), an acceleration (m/s^2); antisymmetric in mass-weighted form
+//   extra_acceleration(i, j, x_ij, r, m_i, m_j, prm)  a pair term of its own on i, an acceleration
+//                                   (m/s^2), with m_i a_ij = -m_j a_ji (SoilBoundaryPairs: the
+//                                   repulsive layer, repulsive_layer.hpp, when the scene sets it)
 // Everything here is host and device code; none of it may allocate or branch on run-time data
 // other than its arguments.
 #include "sph/physics/boundary/pair_side.hpp"
+#include "sph/physics/boundary/repulsive_layer.hpp"
 #include "sph/physics/config.hpp"
 #include "sph/physics/tensor.hpp"
 
@@ -54,10 +56,11 @@ struct SoilBoundaryPairs {
     return !(i.is(ParticleKind::wall) && j.is(ParticleKind::wall));
   }
 
-  /// No pair term of its own.
+  /// The repulsive layer when the scene asks for it (repulsive_layer.hpp), on every treatment.
   template <class T, class Prm>
-  SPH_HD static constexpr Vec3<T> extra_acceleration(PairSide, PairSide, const Vec3<T>&, T, T, T, const Prm&) {
-    return Vec3<T>{};
+  SPH_HD static Vec3<T> extra_acceleration(PairSide i, PairSide j, const Vec3<T>& x_ij, T r, T m_i, T m_j,
+                                           const Prm& prm) {
+    return repulsive_acceleration(i, j, x_ij, r, m_i, m_j, prm.repulsion_strength, prm.repulsion_range);
   }
 };
 
