@@ -99,6 +99,11 @@ TEST(GpuVsCpu, EveryBoundaryTreatmentAndConstitutiveModelAgreesToo) {
       scene.material.constitutive_model = m;
       compare_fields_after_first_steps(sph::solver::GpuEngineOptions{}, scene);
     }
+  // The repulsive layer (an option on every treatment; boundary/repulsive_layer.hpp).
+  SCOPED_TRACE("boundary_repulsion strength 16 m^2/s^2");
+  sph::Scene scene = comparison_scene();
+  scene.numerics.boundary_repulsion_strength_m2_s2 = 16.0;
+  compare_fields_after_first_steps(sph::solver::GpuEngineOptions{}, scene);
 }
 
 // Issue 16 item 3: without the artificial stress (epsilon = 0) the GPU's specialised kernels (no
