@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "compare.hpp"
 #include "particle_fields.hpp"
@@ -39,9 +40,16 @@ using sph::test::fields_by_id;
 
 TEST(GpuSymmetry, QuarterAndHalfDomainsAgreeWithTheCpuEngines) {
   SPH_SKIP_WITHOUT_GPU();
-  for (sph::DomainSymmetry symmetry : {sph::DomainSymmetry::half, sph::DomainSymmetry::quarter}) {
-    SCOPED_TRACE(std::string("domain.symmetry ") + sph::to_string(symmetry));
-    const sph::Scene scene = symmetric(symmetry);
+  // The quarter domain under adami too: its extrapolated boundary stress needs the ghosts
+  // refreshed once more between passes A and B (issue 17 item 1).
+  using sph::BoundaryTreatment;
+  for (auto [symmetry, treatment] : {std::pair{sph::DomainSymmetry::half, BoundaryTreatment::constitutive_points},
+                                     std::pair{sph::DomainSymmetry::quarter, BoundaryTreatment::constitutive_points},
+                                     std::pair{sph::DomainSymmetry::quarter, BoundaryTreatment::adami}}) {
+    SCOPED_TRACE(std::string("domain.symmetry ") + sph::to_string(symmetry) + ", boundary_treatment " +
+                 sph::to_string(treatment));
+    sph::Scene scene = symmetric(symmetry);
+    scene.numerics.boundary_treatment = treatment;
     const sph::ParticleSet initial = sph::generate_particles(scene);
     sph::reference::CpuEngine cpu(scene, initial);
     auto gpu = sph::solver::make_gpu_engine(scene, initial);
@@ -59,8 +67,8 @@ TEST(GpuSymmetry, QuarterAndHalfDomainsAgreeWithTheCpuEngines) {
     ASSERT_EQ(pg.size(), initial.size());
     const sph::test::ParticleFields g = fields_by_id(pg, initial), c = fields_by_id(pc, initial);
     const double bound = sph::test::gpu_field_tolerance(steps);
-    std::printf("%s: relative L2 after %d steps: displacement %.3g, velocity %.3g, stress %.3g (bound %.3g)\n",
-                sph::to_string(symmetry), steps, sph::verification::relative_l2(g.displacement, c.displacement),
+    std::printf("%s (%s): relative L2 after %d steps: displacement %.3g, velocity %.3g, stress %.3g (bound %.3g)\n",
+                sph::to_string(symmetry), sph::to_string(treatment), steps, sph::verification::relative_l2(g.displacement, c.displacement),
                 sph::verification::relative_l2(g.velocity, c.velocity),
                 sph::verification::relative_l2(g.stress, c.stress), bound);
     EXPECT_TRUE(sph::test::relative_l2_within(g.displacement, c.displacement, bound)) << "displacement";
