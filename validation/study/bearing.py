@@ -16,6 +16,7 @@ From each run directory (summary.json, scene.resolved.yaml, timeseries.csv):
 - the peak: the largest p of the curve smoothed by the same window (a centred moving average
   in s), its settlement, and whether it is a clear peak: the smoothed curve falls by more than
   5 % after it before the run ends; else the curve is still rising (or flat) at the end;
+- after the peak: the smallest smoothed p and its settlement; the mean p over s_ref..s_max;
 - the end slope dp/ds of a least-squares line over s_ref..s_max, beside the theory's
   d q_ult / dD from the embedment alone (gamma N_q, gamma N_q s_q);
 - theory: Terzaghi's and Vesic's q_ult at the surface (D = 0) and embedded at D = s (q = gamma s),
@@ -215,7 +216,10 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
         "peak": {"pressure_pa": float(ps[k]), "settlement_m": float(s[k]),
                  "settlement_over_b": float(s[k] / B), "clear_peak": clear_peak,
                  "at_end": bool(k == len(ps) - 1),
-                 "unsmoothed_max_pa": float(p.max())},
+                 "unsmoothed_max_pa": float(p.max()),
+                 "smoothed_min_after_pa": float(after.min()),
+                 "settlement_of_min_after_m": float(s[k + int(np.argmin(after))])},
+        "mean_from_reference_to_end_pa": float(np.mean(p[tail])) if np.any(tail) else float("nan"),
         "end_slope_pa_per_m": slope,
         "elastic_start": {"window_m": ELASTIC_WINDOW_M, "slope_pa_per_m": el_slope,
                           "rigid_punch_slope_pa_per_m": punch, "ratio": el_slope / punch},
@@ -291,6 +295,8 @@ def markdown(results, speeds):
         lines.append(f"| measured p at s = {sr:g} B = {ref['settlement_m'] * 1e3:.2f} mm (mean of {ref['rows_averaged']} rows over {r['window_m'] * 1e3:g} mm) | {k(ref['pressure_pa'])} | |")
         lines.append(f"| measured peak (smoothed) at s = {pk['settlement_m'] * 1e3:.2f} mm = {pk['settlement_over_b']:.3f} B, "
                      f"{'a clear peak' if pk['clear_peak'] else ('still rising at the end' if pk['at_end'] else 'no clear drop after it')} | {k(pk['pressure_pa'])} | |")
+        lines.append(f"| after the peak: smallest smoothed p, at s = {pk['settlement_of_min_after_m'] * 1e3:.2f} mm | {k(pk['smoothed_min_after_pa'])} | |")
+        lines.append(f"| mean p over s = {ref['settlement_m'] * 1e3:.2f} mm..end | {k(r['mean_from_reference_to_end_pa'])} | |")
         lines.append("| (ratios below: the measured p at s_ref; in brackets the peak against the theory embedded at the peak's settlement) | | |")
         for name, key in (("Terzaghi", "terzaghi"), ("Vesic", "vesic"), ("Vesic, Hansen depth factors", "vesic_hansen_depth")):
             if key != "vesic_hansen_depth":

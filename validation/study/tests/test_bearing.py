@@ -82,6 +82,13 @@ class Curve(unittest.TestCase):
         self.assertAlmostEqual(r["peak"]["settlement_m"], 0.003, delta=5e-5)
         self.assertLess(abs(r["peak"]["pressure_pa"] / 60e3 - 1), 0.005)
         self.assertAlmostEqual(r["peak"]["unsmoothed_max_pa"], 60e3, delta=1.0)
+        # the smallest smoothed p after the peak: the (one-sided) end of the decaying curve
+        self.assertAlmostEqual(r["peak"]["settlement_of_min_after_m"], 0.015, places=9)
+        self.assertLess(r["peak"]["smoothed_min_after_pa"], peaked()(0.0145))
+        self.assertGreater(r["peak"]["smoothed_min_after_pa"], peaked()(0.015))
+        sel = np.arange(0, 1501) * 1e-5 >= 0.1 * B
+        self.assertAlmostEqual(r["mean_from_reference_to_end_pa"],
+                               float(np.mean(peaked()(np.arange(0, 1501)[sel] * 1e-5))), delta=1e-6)
 
     def test_reference_window_and_ratio(self):
         r = bearing.analyse_run(write_plate_run(self.root, "lin", linear()), settlement_ratio=0.05,
