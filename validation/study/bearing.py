@@ -16,6 +16,8 @@ From each run directory (summary.json, scene.resolved.yaml, timeseries.csv):
 - the peak: the largest p of the curve smoothed by the same window (a centred moving average
   in s), its settlement, and whether it is a clear peak: the smoothed curve falls by more than
   5 % after it before the run ends; else the curve is still rising (or flat) at the end;
+- collapses: each fall of the smoothed curve by 10 % or more below a maximum (a zigzag with
+  that hysteresis), with the settlement and p at the maximum and at the minimum after it;
 - after the peak: the smallest smoothed p and its settlement; the mean p over s_ref..s_max;
 - the end slope dp/ds of a least-squares line over s_ref..s_max, beside the theory's
   d q_ult / dD from the embedment alone (gamma N_q, gamma N_q s_q);
@@ -86,6 +88,33 @@ def mean_near(s, p, at, window_m):
     if not np.any(sel):
         return float("nan"), 0
     return float(np.mean(np.asarray(p)[sel])), int(np.count_nonzero(sel))
+
+
+COLLAPSE_DROP = 0.10  # a collapse: the smoothed curve falls by at least this below a maximum
+
+
+def collapses(s, ps, drop=COLLAPSE_DROP):
+    """The falls of the smoothed curve ps(s) by at least `drop` below a maximum (a zigzag with
+    that hysteresis): [{settlement_m, pressure_pa} at the maximum, and at the minimum that follows
+    (the lowest point before the curve rises `drop` above it again, or the end)]."""
+    out = []
+    i_max, rising, i_min = 0, True, 0
+    for i in range(1, len(ps)):
+        if rising:
+            if ps[i] > ps[i_max]:
+                i_max = i
+            elif ps[i] < (1.0 - drop) * ps[i_max]:
+                rising, i_min = False, i
+        else:
+            if ps[i] < ps[i_min]:
+                i_min = i
+            elif ps[i] > (1.0 + drop) * ps[i_min]:
+                out.append((i_max, i_min))
+                rising, i_max = True, i
+    if not rising:
+        out.append((i_max, i_min))
+    return [{"max_settlement_m": float(s[a]), "max_pressure_pa": float(ps[a]),
+             "min_settlement_m": float(s[b]), "min_pressure_pa": float(ps[b])} for a, b in out]
 
 
 def curve(ts, body, radius_m):
@@ -219,6 +248,7 @@ def analyse_run(run_dir, settlement_ratio=0.1, window_m=0.001):
                  "unsmoothed_max_pa": float(p.max()),
                  "smoothed_min_after_pa": float(after.min()),
                  "settlement_of_min_after_m": float(s[k + int(np.argmin(after))])},
+        "collapses": collapses(s, ps),
         "mean_from_reference_to_end_pa": float(np.mean(p[tail])) if np.any(tail) else float("nan"),
         "end_slope_pa_per_m": slope,
         "elastic_start": {"window_m": ELASTIC_WINDOW_M, "slope_pa_per_m": el_slope,
@@ -296,6 +326,9 @@ def markdown(results, speeds):
         lines.append(f"| measured peak (smoothed) at s = {pk['settlement_m'] * 1e3:.2f} mm = {pk['settlement_over_b']:.3f} B, "
                      f"{'a clear peak' if pk['clear_peak'] else ('still rising at the end' if pk['at_end'] else 'no clear drop after it')} | {k(pk['pressure_pa'])} | |")
         lines.append(f"| after the peak: smallest smoothed p, at s = {pk['settlement_of_min_after_m'] * 1e3:.2f} mm | {k(pk['smoothed_min_after_pa'])} | |")
+        for c in r["collapses"]:
+            lines.append(f"| collapse: from {k(c['max_pressure_pa'])} kPa at s = {c['max_settlement_m'] * 1e3:.2f} mm "
+                         f"to {k(c['min_pressure_pa'])} kPa at s = {c['min_settlement_m'] * 1e3:.2f} mm | {k(c['max_pressure_pa'])} | |")
         lines.append(f"| mean p over s = {ref['settlement_m'] * 1e3:.2f} mm..end | {k(r['mean_from_reference_to_end_pa'])} | |")
         lines.append("| (ratios below: the measured p at s_ref; in brackets the peak against the theory embedded at the peak's settlement) | | |")
         for name, key in (("Terzaghi", "terzaghi"), ("Vesic", "vesic"), ("Vesic, Hansen depth factors", "vesic_hansen_depth")):

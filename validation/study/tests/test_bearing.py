@@ -3,6 +3,7 @@
 A plate of B = 83 mm pushed at v from the surface (gap 0), rows every 0.01 mm of settlement s:
 - linear p = a + k s: the mean at s_ref = 0.1 B over the +-0.5 mm window is a + k s_ref (a
   symmetric window), the end slope is k, the curve has no clear peak and its maximum is at the end;
+- collapses: a piecewise-linear sawtooth's falls of 10 % or more, at its knots (not a 5 % one);
 - peaked p = P0 (s/s0) e^{1 - s/s0}: the smoothed peak at s0 within 0.05 mm, its value within
   w^2/(24 s0^2) = 0.5 % of P0 (the window's second-order bias) and a clear peak;
 - theory: the run's material through bearing_capacity.py (also a non-default c, phi), the
@@ -89,6 +90,26 @@ class Curve(unittest.TestCase):
         sel = np.arange(0, 1501) * 1e-5 >= 0.1 * B
         self.assertAlmostEqual(r["mean_from_reference_to_end_pa"],
                                float(np.mean(peaked()(np.arange(0, 1501)[sel] * 1e-5))), delta=1e-6)
+
+    def test_collapses(self):
+        s = np.linspace(0, 0.015, 1501)
+        # a sawtooth: rise to 50 kPa at 3 mm, fall to 20 at 4 mm, rise to 120 at 9 mm, fall to
+        # 30 at 10 mm, rise to 100 at the end; a 5 % wiggle at 6 mm is no collapse
+        knots = ([0, 0.003, 0.004, 0.006, 0.0062, 0.009, 0.010, 0.015],
+                 [0, 50e3, 20e3, 70e3, 67e3, 120e3, 30e3, 100e3])
+        ps = np.interp(s, *knots)
+        c = bearing.collapses(s, ps)
+        self.assertEqual(len(c), 2)
+        self.assertAlmostEqual(c[0]["max_settlement_m"], 0.003, places=12)
+        self.assertAlmostEqual(c[0]["max_pressure_pa"], 50e3, places=6)
+        self.assertAlmostEqual(c[0]["min_settlement_m"], 0.004, places=12)
+        self.assertAlmostEqual(c[0]["min_pressure_pa"], 20e3, places=6)
+        self.assertAlmostEqual(c[1]["max_pressure_pa"], 120e3, places=6)
+        self.assertAlmostEqual(c[1]["min_settlement_m"], 0.010, places=12)
+        falling = bearing.collapses(s, np.interp(s, [0, 0.005, 0.015], [0, 60e3, 10e3]))
+        self.assertEqual(len(falling), 1)  # a fall to the end counts, its minimum the end
+        self.assertAlmostEqual(falling[0]["min_settlement_m"], 0.015, places=12)
+        self.assertEqual(bearing.collapses(s, 1e3 + s), [])
 
     def test_reference_window_and_ratio(self):
         r = bearing.analyse_run(write_plate_run(self.root, "lin", linear()), settlement_ratio=0.05,
