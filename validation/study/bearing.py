@@ -387,8 +387,9 @@ def plot(results, path):
     for r in results:
         s = np.asarray(r["curve"]["settlement_m"])
         p = np.asarray(r["curve"]["pressure_pa"])
-        ax.plot(s * 1e3, p / 1e3, lw=0.6, alpha=0.4)
-        ax.plot(s * 1e3, smoothed(s, p, r["window_m"]) / 1e3, lw=1.5, label=f"SPH, v = {r['speed_m_s']:g} m/s")
+        line, = ax.plot(s * 1e3, smoothed(s, p, r["window_m"]) / 1e3, lw=1.5,
+                        label=f"SPH, v = {r['speed_m_s']:g} m/s")
+        ax.plot(s * 1e3, p / 1e3, lw=0.6, alpha=0.35, color=line.get_color())
     r = results[0]
     s = np.linspace(0.0, max(x["max_settlement_m"] for x in results), 50)
     for key, name, style in (("terzaghi", "Terzaghi", "--"), ("vesic", "Vesic", ":")):
