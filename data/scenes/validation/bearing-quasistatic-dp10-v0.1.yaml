@@ -14,7 +14,7 @@
 # 4.8 B from the axis, floor 0.25 m = 3.0 B down. Prandtl's plane-strain mechanism at
 # phi = 40 deg reaches 2.35 B deep (clear of the floor) and 8.5 B from the axis at the surface
 # (the walls cut its outer passive wedge: MODEL-FORM.md says by how much this matters).
-# 40 x 40 x 25 = 40 000 soil particles, ~2 700 steps, about 12 min on 2 cores.
+# 40 x 40 x 25 = 40 000 soil particles, 2 695 steps: 16 min on the 2 shared build-machine cores.
 name: bearing-quasistatic-dp10-v0.1
 numerics:
   particle_spacing_m: 0.010
