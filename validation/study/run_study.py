@@ -60,7 +60,9 @@ def _derived_scenes(study, tools, chosen, args):
             with tempfile.TemporaryDirectory(prefix="run_study-scenes-") as tmp:
                 problems = overrides.validate(study, derived, tools.sph, tmp)
     elif derived:
-        overrides.write_scenes(derived, log=print)
+        # Every case's derived scene is written (cheap), not only the chosen ones': the theory
+        # step reads the scene of every case, --only or not.
+        overrides.write_scenes([c for c in study.cases if c.overrides], log=print)
         if check:
             problems = overrides.validate(study, derived, tools.sph)
     if problems:
