@@ -32,7 +32,7 @@ message(STATUS "validation/analysis: tests use ${SPH_ANALYSIS_PYTHON}")
 
 set(_sph_analysis_env "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1"
     "PYTHONPATH=${CMAKE_SOURCE_DIR}")
-foreach(module snapshots crater failure_surface blocks stress_slice plots cli)
+foreach(module snapshots crater failure_surface blocks stress_slice plots cli treatment_table)
   add_test(NAME analysis_${module}
            COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.analysis.tests.test_${module}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
