@@ -4,8 +4,9 @@ folder (its summary.json and timeseries.csv), for comparing model choices on the
 Per run: the peak axial force (every step, and of its 0.5 ms and 1 ms moving averages) and its
 time; the maximum penetration depth H = z_surface - z_lowest (SPEC 3) and its time; the
 vertical velocity at the end (positive: rebounding) and why the run stopped; the energy terms at
-the end (plastic, viscous, elastic) and the balance residual, as fractions of the body's initial
-kinetic energy KE_0 (timeseries.csv's first row). For a boundary treatment that stores no energy
+the end (plastic, viscous, elastic) and the balance residual, each as its change since the
+release (the first row at impact time >= 0: a settled run's rows before it are the settling), as
+fractions of the body's kinetic energy KE_0 at the release. For a boundary treatment that stores no energy
 in its particles (every one but constitutive_points) the residual is the boundary's net work
 (data/scenes/README.md, `boundary_treatment`), not only integration error.
 
@@ -27,7 +28,11 @@ def _timeseries(path):
     if len(rows) < 2:
         raise ValueError(f"{path}: no data rows")
     header = rows[0]
-    return header, rows[1], rows[-1]
+    t = header.index("time_s")
+    release = next((r for r in rows[1:] if float(r[t]) >= 0.0), None)
+    if release is None:
+        raise ValueError(f"{path}: no row at impact time >= 0 (the run never released its body)")
+    return header, release, rows[-1]
 
 
 def row_of(run_dir):
@@ -59,7 +64,8 @@ def row_of(run_dir):
         "ke0_j": ke0,
     }
     for name in _ENERGY:
-        out[name.replace("_j", "_fraction")] = col(last, name) / ke0 if ke0 > 0 else float("nan")
+        change = col(last, name) - col(first, name)
+        out[name.replace("_j", "_fraction")] = change / ke0 if ke0 > 0 else float("nan")
     return out
 
 

@@ -13,7 +13,7 @@ HEADER = ("time_s,kinetic_bodies_j,plastic_dissipated_j,viscous_dissipated_j,ela
           "energy_balance_error_j\n")
 
 
-def make_run(folder, name, peak=1000.0, residual=-1.2):
+def make_run(folder, name, peak=1000.0, residual=-1.2, settled=False):
     d = os.path.join(folder, name)
     os.makedirs(d)
     summary = {"stop_reason": "free_flight", "bodies": [{
@@ -25,8 +25,13 @@ def make_run(folder, name, peak=1000.0, residual=-1.2):
         json.dump(summary, f)
     with open(os.path.join(d, "timeseries.csv"), "w") as f:
         f.write("# time_s [s]: impact time\n" + HEADER)
-        f.write("0,12,0,0,0,0\n")
-        f.write(f"0.0365,0.28,8.74,0.74,0.13,{residual}\n")
+        if settled:  # held body, the settling's own dissipation before the release
+            f.write("-0.05,0,0,0,0.5,0\n-0.01,0,1.0,0.5,0.4,0.1\n")
+            f.write("0,12,1.0,0.5,0.4,0.1\n")
+        else:
+            f.write("0,12,0,0,0,0\n")
+        base = (1.0, 0.5, 0.4, 0.1) if settled else (0, 0, 0, 0)
+        f.write(f"0.0365,0.28,{8.74 + base[0]},{0.74 + base[1]},{0.13 + base[2]},{residual + base[3]}\n")
     return d
 
 
@@ -40,6 +45,13 @@ class TreatmentTable(unittest.TestCase):
         self.assertAlmostEqual(row["plastic_dissipated_fraction"], 8.74 / 12)
         self.assertAlmostEqual(row["energy_balance_error_fraction"], -0.1)
         self.assertAlmostEqual(row["end_time_ms"], 36.5)
+
+    def test_a_settled_run_counts_from_its_release(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            row = treatment_table.row_of(make_run(tmp, "settled", settled=True))
+        self.assertAlmostEqual(row["ke0_j"], 12.0)
+        self.assertAlmostEqual(row["plastic_dissipated_fraction"], 8.74 / 12)
+        self.assertAlmostEqual(row["energy_balance_error_fraction"], -0.1)
 
     def test_table_sorts_runs_and_skips_folders_without_a_summary(self):
         with tempfile.TemporaryDirectory() as tmp:
