@@ -57,8 +57,10 @@ CpuEngine::CpuEngine(const Scene& scene, ParticleSet particles, CpuEngineOptions
     options_.domain = mirror_.get();
   }
   material_ = derived_material(scene_);
-  boundary_elastic_energy_ = with_boundary_treatment(
-      scene_.numerics.boundary_treatment, [](auto b) { return boundary_stores_elastic_energy<decltype(b)>(); });
+  with_boundary_treatment(scene_.numerics.boundary_treatment, [this](auto b) {
+    boundary_elastic_energy_ = boundary_stores_elastic_energy<decltype(b)>();
+    extrapolates_boundary_stress_ = extrapolates_stress<decltype(b)>();
+  });
   dp_ = scene_.numerics.particle_spacing_m;
   h_ = scene_.smoothing_length_m();
   brute_force_ = scene_.numerics.neighbour_search == NeighbourSearch::brute_force;

@@ -201,9 +201,5 @@ void CpuEngine::pass_boundary_stress() {
   });
 }
 
-bool CpuEngine::extrapolates_boundary_stress() const {
-  return with_boundary_treatment(scene_.numerics.boundary_treatment,
-                                 [](auto b) { return extrapolates_stress<decltype(b)>(); });
-}
 
 }  // namespace sph::reference

@@ -176,9 +176,10 @@ class CpuEngine final : public Engine {
   /// The boundary particles' stress from their soil neighbours, between passes A and B, for a
   /// treatment that extrapolates it (physics/boundary/adami.hpp); then their ghosts again.
   void pass_boundary_stress();
-  bool extrapolates_boundary_stress() const;
-  /// Whether boundary particles' elastic energy counts (boundary_stores_elastic_energy).
-  bool boundary_elastic_energy_ = true;
+  bool extrapolates_boundary_stress() const { return extrapolates_boundary_stress_; }
+  /// The treatment's traits, fixed for the run (boundary_rules.hpp): whether boundary particles'
+  /// elastic energy counts, whether their stress comes from the extrapolation pass.
+  bool boundary_elastic_energy_ = true, extrapolates_boundary_stress_ = false;
   void reduce_body_forces();
   void kick(double half_dt, bool closing);
   void save_particle_state(StateRecord& r) const;

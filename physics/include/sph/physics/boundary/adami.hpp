@@ -44,10 +44,6 @@ SPH_HD Sym3<T> extrapolated_stress(const ExtrapolationSums<T>& sums, const Vec3<
 struct AdamiBoundary : SoilBoundaryPairs {
   static constexpr const char* name = "adami";
 
-  /// Each side presents its own state (the boundary's stress extrapolated this step).
-  template <class T>
-  SPH_HD static void present(PairSide, MomentumPoint<T>&, PairSide, MomentumPoint<T>&) {}
-
   SPH_HD static constexpr BoundaryStress stress_source(PairSide i) {
     return i.is(ParticleKind::soil) ? BoundaryStress::constitutive : BoundaryStress::extrapolated;
   }

@@ -19,6 +19,7 @@
 // other than its arguments.
 #include "sph/physics/boundary/pair_side.hpp"
 #include "sph/physics/boundary/repulsive_layer.hpp"
+#include "sph/physics/pair_terms.hpp"
 #include "sph/physics/config.hpp"
 #include "sph/physics/tensor.hpp"
 
@@ -56,6 +57,10 @@ struct SoilBoundaryPairs {
     return !(i.is(ParticleKind::wall) && j.is(ParticleKind::wall));
   }
 
+  /// Each side presents its own state (every treatment but mirror.hpp).
+  template <class T>
+  SPH_HD static void present(PairSide, MomentumPoint<T>&, PairSide, MomentumPoint<T>&) {}
+
   /// The repulsive layer when the scene asks for it (repulsive_layer.hpp), on every treatment.
   template <class T, class Prm>
   SPH_HD static Vec3<T> extra_acceleration(PairSide i, PairSide j, const Vec3<T>& x_ij, T r, T m_i, T m_j,
@@ -64,26 +69,29 @@ struct SoilBoundaryPairs {
   }
 };
 
+/// Where the treatment's wall and body particles get their stress.
+template <class Boundary>
+SPH_HD constexpr BoundaryStress boundary_stress_source() {
+  return Boundary::stress_source(PairSide{static_cast<std::uint8_t>(ParticleKind::wall), -1});
+}
+
 /// True if the treatment's boundary stress comes from the engines' extrapolation pass.
 template <class Boundary>
 SPH_HD constexpr bool extrapolates_stress() {
-  return Boundary::stress_source(PairSide{static_cast<std::uint8_t>(ParticleKind::wall), -1}) ==
-         BoundaryStress::extrapolated;
+  return boundary_stress_source<Boundary>() == BoundaryStress::extrapolated;
 }
 
 /// True if the treatment's boundary particles have a stress from the equation of state.
 template <class Boundary>
 SPH_HD constexpr bool boundary_stress_from_density() {
-  return Boundary::stress_source(PairSide{static_cast<std::uint8_t>(ParticleKind::wall), -1}) ==
-         BoundaryStress::equation_of_state;
+  return boundary_stress_source<Boundary>() == BoundaryStress::equation_of_state;
 }
 
 /// True if the treatment's boundary particles hold a material stress whose elastic energy counts
 /// (the constitutive points'); soil particles always do.
 template <class Boundary>
 SPH_HD constexpr bool boundary_stores_elastic_energy() {
-  return Boundary::stress_source(PairSide{static_cast<std::uint8_t>(ParticleKind::wall), -1}) ==
-         BoundaryStress::constitutive;
+  return boundary_stress_source<Boundary>() == BoundaryStress::constitutive;
 }
 
 /// True for a soil-boundary pair (either order).

@@ -14,10 +14,6 @@ namespace sph {
 struct ConstitutivePoints : SoilBoundaryPairs {
   static constexpr const char* name = "constitutive_points";
 
-  /// Each side presents its own evolved state.
-  template <class T>
-  SPH_HD static void present(PairSide, MomentumPoint<T>&, PairSide, MomentumPoint<T>&) {}
-
   SPH_HD static constexpr BoundaryStress stress_source(PairSide) { return BoundaryStress::constitutive; }
 };
 

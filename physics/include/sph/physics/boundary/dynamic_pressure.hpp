@@ -30,9 +30,6 @@ SPH_HD T boundary_density_at_pressure(T pressure, const BoundaryParameters<T>& p
 struct DynamicPressureBoundary : SoilBoundaryPairs {
   static constexpr const char* name = "dynamic_pressure";
 
-  template <class T>
-  SPH_HD static void present(PairSide, MomentumPoint<T>&, PairSide, MomentumPoint<T>&) {}
-
   SPH_HD static constexpr BoundaryStress stress_source(PairSide i) {
     return i.is(ParticleKind::soil) ? BoundaryStress::constitutive : BoundaryStress::equation_of_state;
   }
