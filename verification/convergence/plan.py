@@ -179,11 +179,17 @@ class Plan:
         return [lv.run for lv in self.levels[ladder]]
 
 
-def snap_bed(bed, dp):
-    """Each side rounded to the nearest whole number (>= 4) of spacings dp."""
+def snap_bed(bed, dp, symmetry="none"):
+    """Each side rounded to the nearest whole number (>= 4) of spacings dp; an even number across
+    a symmetry plane through the bed centre (domain.symmetry half: x; quarter: x and y), which
+    must fall between particles (scene_validate.cpp, check_symmetry)."""
+    mirrored = {"half": (0,), "quarter": (0, 1)}.get(symmetry, ())
     out = []
-    for side in bed:
-        n = max(4, int(math.floor(side / dp + 0.5)))
+    for axis, side in enumerate(bed):
+        if axis in mirrored:
+            n = max(4, 2 * int(math.floor(side / (2 * dp) + 0.5)))
+        else:
+            n = max(4, int(math.floor(side / dp + 0.5)))
         out.append(round(n * dp, 12))
     return out
 
@@ -292,7 +298,9 @@ def make_plan(study):
                 raise PlanError(f"{study.path}: ladder '{ld.name}': domain.bed_size_m is not "
                                 "[x, y, z]")
             bed_req = [float(x) for x in bed]
-            bed_new = snap_bed(bed_req, dp) if bed_snap == "nearest" else list(bed_req)
+            symmetry = get_path(doc, "domain.symmetry")
+            bed_new = snap_bed(bed_req, dp, symmetry if isinstance(symmetry, str) else "none") \
+                if bed_snap == "nearest" else list(bed_req)
             change = max(abs(b - a) / a for a, b in zip(bed_req, bed_new))
             if change > bed_snap_tolerance:
                 raise PlanError(

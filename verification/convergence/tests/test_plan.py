@@ -46,6 +46,18 @@ class PaperStudies(unittest.TestCase):
         self.assertEqual(p.runs["dp-8mm"].bed_snapped, [0.6, 0.6, 0.352])
         self.assertEqual(p.runs["dp-2mm"].bed_snapped, [0.6, 0.6, 0.35])
 
+    def test_quarter_domain_beds_are_even_across_the_mirror_planes(self):
+        # domain.symmetry quarter: the planes x, y through the bed centre fall between particles,
+        # so x and y are an even number of spacings (0.6 m at 8 mm is 75: 76 here), z any number.
+        s, p = load("model-form-ladder-case2.yaml")
+        for run in p.runs.values():
+            nx, ny, nz = (round(side / run.dp) for side in run.scene_doc["domain"]["bed_size_m"])
+            self.assertEqual((nx % 2, ny % 2), (0, 0), run.label)
+            self.assertLessEqual(run.bed_snap_change, 0.015)
+        self.assertEqual(p.runs["dp-8mm_boundary_treatment-adami"].bed_snapped, [0.608, 0.608, 0.352])
+        self.assertEqual(planmod.snap_bed([0.6, 0.6, 0.35], 0.008, "half"), [0.608, 0.6, 0.352])
+        self.assertEqual(planmod.snap_bed([0.6, 0.6, 0.35], 0.008), [0.6, 0.6, 0.352])
+
     def test_hdp_and_kernel_share_the_spacing_runs(self):
         _, sp = load("convergence-spacing-paper.yaml")
         _, hp = load("convergence-hdp.yaml")
