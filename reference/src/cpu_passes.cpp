@@ -87,8 +87,10 @@ void CpuEngine::pass_momentum() {
   const double g = scene_.numerics.gravity_m_s2;
   const bool walls = options_.track_wall_reaction;
   const double sound_speed = core_.viscosity_sound_speed();  // one c_s for every pair (SPEC 1; engine_core.hpp)
-  // P and Q of the viscous and the artificial-stress terms (pair_term_work.hpp)
-  double totals[4] = {0, 0, 0, 0};
+  // P and Q of the viscous and the artificial-stress terms (pair_term_work.hpp), then each
+  // body's axial force parts (AxialForceParts: viscosity, artificial stress, repulsion)
+  const std::size_t body_count = core_.bodies().size();
+  std::vector<double> totals(4 + 3 * body_count, 0.0);
   with_run_formulation(scene_, options_.specialise_terms, h_, [&](auto form) {
     using Form = decltype(form);
     using Boundary = typename Form::Boundary;
@@ -119,7 +121,8 @@ void CpuEngine::pass_momentum() {
       r.tensile = rxx_[k] != 0.0 || ryy_[k] != 0.0 || rzz_[k] != 0.0 || rxy_[k] != 0.0 || ryz_[k] != 0.0 ||
                   rxz_[k] != 0.0;
     }
-    ordered_block_sums(owned, 4, true, block_partials_, totals, [&](std::size_t first, std::size_t last, double* out) {
+    ordered_block_sums(owned, totals.size(), true, block_partials_, totals.data(),
+                       [&](std::size_t first, std::size_t last, double* out) {
     for (std::size_t i = first; i < last; ++i) {
       const MomentumRecord& ri = records[i];
       const PairSide side_i{ri.kind, ri.body_id};
@@ -127,7 +130,7 @@ void CpuEngine::pass_momentum() {
         ax_[i] = ay_[i] = az_[i] = 0.0;
         continue;
       }
-      Vec3<double> acc{}, viscous{}, artificial{};
+      Vec3<double> acc{}, viscous{}, artificial{}, repulsion{};
       for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
         const MomentumRecord& rj = records[*it];
         const PairSide side_j{rj.kind, rj.body_id};
@@ -143,7 +146,9 @@ void CpuEngine::pass_momentum() {
         Boundary::present(side_i, point_i, side_j, point_j);
         const MomentumPair<double> pair =
             momentum_pair<double, Form::artificial_stress>(point_i, point_j, rj.mass, w, grad_w, prm);
-        acc += pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
+        const Vec3<double> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
+        acc += pair.acceleration + extra;
+        repulsion += extra;
         viscous += pair.viscous_acceleration;
         artificial += pair.artificial_stress_acceleration;
       }
@@ -155,13 +160,19 @@ void CpuEngine::pass_momentum() {
       if (side_i.is(ParticleKind::soil)) {
         out[1] += ri.mass * dot(acc, viscous);
         out[3] += ri.mass * dot(acc, artificial);
+      } else if (side_i.is(ParticleKind::body)) {
+        double* parts = out + 4 + 3 * static_cast<std::size_t>(ri.body_id);
+        parts[0] += ri.mass * viscous.z;
+        parts[1] += ri.mass * artificial.z;
+        parts[2] += ri.mass * repulsion.z;
       }
     }
     });
   });
-  global_sum(totals, 4);
+  global_sum(totals.data(), totals.size());
   viscous_powers_ = {totals[0], totals[1]};
   artificial_stress_powers_ = {totals[2], totals[3]};
+  core_.set_axial_force_parts(totals.data() + 4);
 }
 
 void CpuEngine::pass_boundary_stress() {

@@ -102,6 +102,7 @@ struct StepScalars {
   double damping_removed;         ///< kinetic energy removed by settling damping
   double wall_force[3];           ///< sum over walls of m a (action of the rest on the walls)
   double body[kMaxBodies][6];     ///< force and torque on each body
+  double body_axial_parts[kMaxBodies][3];  ///< each body's F_z parts: viscosity, artificial stress, repulsion
   /// Particles the watchdog flagged in pass B (sph/physics/state_checks.hpp): every particle
   /// whose new stress is not finite or new density not finite or not positive, every soil
   /// particle whose position is not finite or coming velocity not finite or above the bound.

@@ -347,6 +347,7 @@ void GpuEngineT<Real>::pass_momentum(Real half_dt_next_kick) {
   SPH_CUDA_CHECK(cudaMemcpy(&last_, scalars_.get(), sizeof(StepScalars), cudaMemcpyDeviceToHost));
   reduce_momentum_scalars();
   core_.set_loads(&last_.body[0][0], {last_.wall_force[0], last_.wall_force[1], last_.wall_force[2]});
+  core_.set_axial_force_parts(&last_.body_axial_parts[0][0]);
   soil_speed_max_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_speed2_bits)));
   soil_accel_max_ = std::sqrt(static_cast<double>(bits_to_float(last_.max_accel2_bits)));
   viscous_powers_ = {last_.viscous_power, last_.viscous_along_acceleration};

@@ -158,6 +158,8 @@ void GpuEngineT<Real>::reduce_momentum_scalars() {
   const std::size_t body_count = core_.bodies().size();
   for (std::size_t b = 0; b < body_count; ++b)
     for (int c = 0; c < 6; ++c) sums.push_back(last_.body[b][c]);
+  for (std::size_t b = 0; b < body_count; ++b)
+    for (int c = 0; c < 3; ++c) sums.push_back(last_.body_axial_parts[b][c]);
   for (int c = 0; c < 3; ++c) sums.push_back(last_.wall_force[c]);
   sums.push_back(last_.viscous_power);
   sums.push_back(last_.viscous_along_acceleration);
@@ -168,6 +170,8 @@ void GpuEngineT<Real>::reduce_momentum_scalars() {
   std::size_t k = 0;
   for (std::size_t b = 0; b < body_count; ++b)
     for (int c = 0; c < 6; ++c) last_.body[b][c] = sums[k++];
+  for (std::size_t b = 0; b < body_count; ++b)
+    for (int c = 0; c < 3; ++c) last_.body_axial_parts[b][c] = sums[k++];
   for (int c = 0; c < 3; ++c) last_.wall_force[c] = sums[k++];
   last_.viscous_power = sums[k++];
   last_.viscous_along_acceleration = sums[k++];

@@ -390,6 +390,7 @@ template <class Real>
 struct MomentumSums {
   Vec3<Real> acceleration{};
   Vec3<Real> viscous{}, artificial_stress{};  ///< the two terms' parts of it (pair_term_work.hpp)
+  Real repulsion_z = Real(0);                 ///< the repulsive layer's part of acceleration.z
 };
 
 /// True if j acts on target i in the momentum equation: inside the support, not i itself, and
@@ -422,16 +423,19 @@ __device__ inline void add_momentum_pair(const ParticleView<Real>& p, const Mome
   MomentumPoint<Real> point_i = t.point;
   Boundary::present(side_i, point_i, side_j, pj);
   const MomentumPair<Real> pair = momentum_pair<Real, Form::artificial_stress>(point_i, pj, xj.w, w, grad_w, prm);
-  sums.acceleration +=
-      pair.acceleration + Boundary::extra_acceleration(side_i, side_j, x_ij, r, t.position_mass.w, xj.w, prm);
+  const Vec3<Real> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, t.position_mass.w, xj.w, prm);
+  sums.acceleration += pair.acceleration + extra;
+  sums.repulsion_z += extra.z;
   sums.viscous += pair.viscous_acceleration;
   sums.artificial_stress += pair.artificial_stress_acceleration;
 }
 
 /// What a particle's pass B contributes to the step's reductions: P and Q of the two pair
-/// terms (pair_term_work.hpp), m a.
+/// terms (pair_term_work.hpp), m a, and m a_z's viscosity, artificial-stress and repulsion parts
+/// (a body's axial force split, AxialForceParts in sph/run/engine.hpp).
 struct MomentumShares {
   double viscous = 0, viscous_q = 0, artificial_stress = 0, artificial_stress_q = 0, fx = 0, fy = 0, fz = 0;
+  double fz_viscous = 0, fz_artificial_stress = 0, fz_repulsion = 0;
 };
 
 /// The watchdog's test of a target's stress and density (pass A's new values, loaded anyway).
@@ -462,6 +466,11 @@ __device__ inline MomentumShares finish_momentum(const ParticleView<Real>& p, co
   s.fx = m * static_cast<double>(acc.x);
   s.fy = m * static_cast<double>(acc.y);
   s.fz = m * static_cast<double>(acc.z);
+  if (t.kind == kBody) {
+    s.fz_viscous = m * static_cast<double>(sums.viscous.z);
+    s.fz_artificial_stress = m * static_cast<double>(sums.artificial_stress.z);
+    s.fz_repulsion = m * static_cast<double>(sums.repulsion_z);
+  }
   if (t.kind == kSoil) {
     const Vec3<Real> v = t.point.velocity + half_dt * acc;
     atomic_max_nonneg_float(&scalars->max_speed2_bits, static_cast<float>(norm2(v)));
@@ -505,7 +514,7 @@ __device__ inline void reduce_momentum_shares(const MomentumShares& s, bool vali
     for (int b = 0; b < body_count; ++b) {
       const bool mine = is_body && body == b;
       if (!__any_sync(lanes, mine)) continue;
-      double t[6] = {0, 0, 0, 0, 0, 0};
+      double t[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
       if (mine) {
         const Vec3<double> r{static_cast<double>(position.x - poses[b].position.x),
                              static_cast<double>(position.y - poses[b].position.y),
@@ -513,10 +522,12 @@ __device__ inline void reduce_momentum_shares(const MomentumShares& s, bool vali
         const Vec3<double> f{s.fx, s.fy, s.fz};
         const Vec3<double> q = cross(r, f);
         t[0] = s.fx; t[1] = s.fy; t[2] = s.fz; t[3] = q.x; t[4] = q.y; t[5] = q.z;
+        t[6] = s.fz_viscous; t[7] = s.fz_artificial_stress; t[8] = s.fz_repulsion;
       }
-      for (int c = 0; c < 6; ++c) {
+      for (int c = 0; c < 9; ++c) {
         for (int o = 16; o > 0; o >>= 1) t[c] += __shfl_down_sync(lanes, t[c], o);
-        if ((threadIdx.x & 31) == 0) atomicAdd(&scalars->body[b][c], t[c]);
+        if ((threadIdx.x & 31) == 0)
+          atomicAdd(c < 6 ? &scalars->body[b][c] : &scalars->body_axial_parts[b][c - 6], t[c]);
       }
     }
   }
@@ -580,6 +591,7 @@ __global__ void __launch_bounds__(kBlock) momentum_kernel_warp(ParticleView<Real
       part.viscous[c] = warp_sum(part.viscous[c]);
       part.artificial_stress[c] = warp_sum(part.artificial_stress[c]);
     }
+    part.repulsion_z = warp_sum(part.repulsion_z);
     if (lane == k) mine = part;
   }
   const std::uint32_t i = warp_first + lane;

@@ -63,6 +63,11 @@ def row_of(run_dir):
         "stop_reason": s.get("stop_reason", "?"),
         "ke0_j": ke0,
     }
+    # The peak's split by term (summary.json peak_axial_force_parts_n; runs before it: None).
+    parts = b.get("peak_axial_force_parts_n")
+    for term in ("viscosity", "artificial_stress"):
+        share = parts[term] / b["peak_axial_force_n"] if parts and b["peak_axial_force_n"] else None
+        out[f"peak_{term}_share"] = share
     for name in _ENERGY:
         change = col(last, name) - col(first, name)
         out[name.replace("_j", "_fraction")] = change / ke0 if ke0 > 0 else float("nan")
@@ -78,15 +83,20 @@ def table(folder):
 
 def markdown(rows):
     lines = ["| run | peak F_z (N) | at (ms) | 0.5 / 1 ms averages (N) | max H (mm) | at (ms) | v_z at the end (m/s) "
-             "| stop, at (ms) | plastic | viscous | elastic | residual |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| stop, at (ms) | plastic | viscous | elastic | residual | viscosity / AS share of the peak |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def share(x):
+        return "–" if x is None else f"{x:+.1%}"
+
     for r in rows:
         lines.append(
             f"| `{r['run']}` | {r['peak_force_n']:.0f} | {r['peak_force_time_ms']:.2f} | "
             f"{r['peak_force_avg_0.5ms_n']:.0f} / {r['peak_force_avg_1ms_n']:.0f} | {r['max_depth_mm']:.2f} | "
             f"{r['max_depth_time_ms']:.1f} | {r['final_velocity_z_m_s']:+.3f} | {r['stop_reason']}, "
             f"{r['end_time_ms']:.1f} | {r['plastic_dissipated_fraction']:.1%} | {r['viscous_dissipated_fraction']:.1%} | "
-            f"{r['elastic_fraction']:.1%} | {r['energy_balance_error_fraction']:+.1%} |")
+            f"{r['elastic_fraction']:.1%} | {r['energy_balance_error_fraction']:+.1%} | "
+            f"{share(r['peak_viscosity_share'])} / {share(r['peak_artificial_stress_share'])} |")
     return "\n".join(lines)
 
 

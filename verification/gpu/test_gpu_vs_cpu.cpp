@@ -172,14 +172,20 @@ TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
   auto gpu = sph::solver::make_gpu_engine(scene, initial);
   std::vector<sph::Engine*> engines = {&cpu, gpu.get()};
   std::vector<double> peak_force(2, -1e300), max_depth(2, -1e300);
+  // The axial force's split (AxialForceParts): the stress part at the peak, and the impulse of
+  // the viscous part over the impact (it is a small, noisy share of the force at any one step).
+  std::vector<double> peak_stress_part(2, 0.0), viscous_impulse(2, 0.0);
   const double z_surface = scene.domain.bed_size_m[2];
   for (std::size_t e = 0; e < 2; ++e) {
     engines[e]->release_bodies();
     while (engines[e]->time() < sph::test::kGpuImpactDuration) {
+      const double t_before = engines[e]->time();
       engines[e]->step();
       const auto b = engines[e]->body_diagnostics()[0];
+      if (b.force.z > peak_force[e]) peak_stress_part[e] = b.axial_force_parts.stress(b.force.z);
       peak_force[e] = std::max(peak_force[e], b.force.z);
       max_depth[e] = std::max(max_depth[e], z_surface - b.lowest_point_z);
+      viscous_impulse[e] += (engines[e]->time() - t_before) * b.axial_force_parts.viscosity;
     }
   }
   ASSERT_GT(peak_force[1], 10.0);
@@ -187,6 +193,13 @@ TEST(GpuVsCpu, PeakForceAndMaximumPenetrationOverAnImpact) {
               peak_force[0], max_depth[1], max_depth[0]);
   EXPECT_TRUE(sph::test::relative_close(peak_force[1], peak_force[0], sph::test::kGpuHeadline)) << "peak axial force";
   EXPECT_TRUE(sph::test::relative_close(max_depth[1], max_depth[0], sph::test::kGpuHeadline)) << "max penetration";
+  std::printf("stress part of the peak: gpu %.6g N, cpu %.6g N; viscous impulse: gpu %.6g N s, cpu %.6g N s\n",
+              peak_stress_part[1], peak_stress_part[0], viscous_impulse[1], viscous_impulse[0]);
+  EXPECT_TRUE(sph::test::relative_close(peak_stress_part[1], peak_stress_part[0], sph::test::kGpuHeadline))
+      << "stress part of the peak axial force";
+  ASSERT_GT(viscous_impulse[0], 0.0);
+  EXPECT_TRUE(sph::test::relative_close(viscous_impulse[1], viscous_impulse[0], sph::test::kGpuPairTermWork))
+      << "impulse of the viscous part of the axial force";
   // The energy accounting is EngineCore's in both (pair_term_work.hpp); the passes' sums are each engine's.
   const double viscous_gpu = gpu->diagnostics().energy.viscous_dissipated;
   const double viscous_cpu = cpu.diagnostics().energy.viscous_dissipated;

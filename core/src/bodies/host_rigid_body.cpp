@@ -56,6 +56,7 @@ BodyDiagnostics diagnose(const HostRigidBody& b, double gravity) {
   d.orientation = b.state.orientation;
   d.force = b.force;
   d.torque = b.torque;
+  d.axial_force_parts = b.axial_force_parts;
   Vec3<double> acc = (1.0 / b.state.mass) * b.force + Vec3<double>{0.0, 0.0, -gravity};
   if (b.state.motion == BodyMotion::fixed || b.state.motion == BodyMotion::prescribed) acc = {};
   if (b.state.motion == BodyMotion::vertical) acc.x = acc.y = 0;

@@ -86,6 +86,11 @@ void EngineCore::set_loads(const double* body_sums, const Vec3<double>& wall_par
   wall_force_ = {-wall_particle_sum.x, -wall_particle_sum.y, -wall_particle_sum.z};
 }
 
+void EngineCore::set_axial_force_parts(const double* parts) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    bodies_[b].axial_force_parts = {parts[3 * b], parts[3 * b + 1], parts[3 * b + 2]};
+}
+
 std::vector<BodyDiagnostics> EngineCore::body_diagnostics() const {
   std::vector<BodyDiagnostics> out;
   for (const HostRigidBody& b : bodies_) out.push_back(whole_body(diagnose(b, gravity_)));
@@ -96,6 +101,10 @@ BodyDiagnostics EngineCore::whole_body(BodyDiagnostics d) const {
   // The loads on the computed share, as the whole body's (symmetry.hpp); its motion is the
   // whole body's already.
   d.force = whole_domain_vector(d.force, planes_);
+  // Axial parts scale as F_z does (the z component of a vector: symmetry.hpp).
+  const auto whole_z = [&](double z) { return whole_domain_vector(Vec3<double>{0.0, 0.0, z}, planes_).z; };
+  AxialForceParts& parts = d.axial_force_parts;
+  parts = {whole_z(parts.viscosity), whole_z(parts.artificial_stress), whole_z(parts.repulsion)};
   d.torque = whole_domain_axial(d.torque, planes_);
   return d;
 }

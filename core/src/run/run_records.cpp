@@ -39,6 +39,12 @@ StateRecord to_record(const Trackers& t) {
   r.set_array("body_extremes", x.data(), nb, 5);
   r.set_text("body_extremes_columns",
              "peak_axial_force_n, peak_axial_force_time_s, max_depth_m, max_depth_time_s, initial_lowest_z_m");
+  std::vector<double> parts(3 * nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const AxialForceParts& q = t.extremes[b].peak_axial_force_parts;
+    parts[3 * b] = q.viscosity; parts[3 * b + 1] = q.artificial_stress; parts[3 * b + 2] = q.repulsion;
+  }
+  r.set_array("body_peak_axial_force_parts", parts.data(), nb, 3);
   for (std::size_t b = 0; b < nb; ++b) {
     t.extremes[b].force_average_0p5ms.save(r, "body" + std::to_string(b) + "_force_average_0p5ms");
     t.extremes[b].force_average_1ms.save(r, "body" + std::to_string(b) + "_force_average_1ms");
@@ -77,6 +83,7 @@ void track_extremes(Trackers& t, const std::vector<BodyDiagnostics>& bodies, dou
     if (bodies[b].force.z > x.peak_axial_force) {
       x.peak_axial_force = bodies[b].force.z;
       x.peak_axial_force_time = impact_time;
+      x.peak_axial_force_parts = bodies[b].axial_force_parts;
     }
     const double depth = z_surface - bodies[b].lowest_point_z;
     if (depth > x.max_depth) {
@@ -103,6 +110,8 @@ std::vector<double> timeseries_row(const StepDiagnostics& d, const Trackers& t, 
                            bd.velocity.y, bd.velocity.z, bd.acceleration.z, bd.force.z, bd.force.x, bd.force.y,
                            z_surface - bd.lowest_point_z, t.extremes[b].initial_lowest_z - bd.lowest_point_z,
                            bd.angular_velocity.x, bd.angular_velocity.y, bd.angular_velocity.z});
+    const AxialForceParts& q = bd.axial_force_parts;
+    row.insert(row.end(), {q.stress(bd.force.z), q.viscosity, q.artificial_stress, q.repulsion});
   }
   const EnergyBudget& e = d.energy;
   row.insert(row.end(), {e.kinetic_soil, e.kinetic_bodies, e.gravitational - t.gravitational0, e.elastic - t.elastic0,
@@ -130,9 +139,16 @@ Trackers trackers_from(const StateRecord& r, std::size_t bodies) {
   t.restarts = r.array<std::int64_t>("restarted_from_steps", r.rows_of("restarted_from_steps"));
   t.scene_file = r.text("scene_file");
   const std::vector<double> x = r.array<double>("body_extremes", bodies, 5);
+  const std::vector<double> parts = r.array<double>("body_peak_axial_force_parts", bodies, 3);
   t.extremes.resize(bodies);
   for (std::size_t b = 0; b < bodies; ++b) {
-    t.extremes[b] = {x[5 * b], x[5 * b + 1], x[5 * b + 2], x[5 * b + 3], x[5 * b + 4]};
+    BodyExtremes& e = t.extremes[b];
+    e.peak_axial_force = x[5 * b];
+    e.peak_axial_force_time = x[5 * b + 1];
+    e.max_depth = x[5 * b + 2];
+    e.max_depth_time = x[5 * b + 3];
+    e.initial_lowest_z = x[5 * b + 4];
+    e.peak_axial_force_parts = {parts[3 * b], parts[3 * b + 1], parts[3 * b + 2]};
     t.extremes[b].force_average_0p5ms = WindowedPeak::restore(r, "body" + std::to_string(b) + "_force_average_0p5ms");
     t.extremes[b].force_average_1ms = WindowedPeak::restore(r, "body" + std::to_string(b) + "_force_average_1ms");
   }
@@ -169,6 +185,15 @@ std::vector<io::TimeSeriesColumn> timeseries_columns(const Scene& scene) {
     c.push_back({p + "angular_velocity_x_rad_s", "rad/s", b.name + ": angular velocity x"});
     c.push_back({p + "angular_velocity_y_rad_s", "rad/s", b.name + ": angular velocity y"});
     c.push_back({p + "angular_velocity_z_rad_s", "rad/s", b.name + ": angular velocity z"});
+    // axial_force_n by the terms of Eq. (16) (AxialForceParts, engine.hpp): they sum to it.
+    c.push_back({p + "axial_force_stress_n", "N",
+                 b.name + ": the stress term's part of axial_force_n, m_j (sigma_i + sigma_j)/(rho_i rho_j) gradW"});
+    c.push_back({p + "axial_force_viscosity_n", "N",
+                 b.name + ": the artificial viscosity's part of axial_force_n, -m_j Pi_ij gradW"});
+    c.push_back({p + "axial_force_artificial_stress_n", "N",
+                 b.name + ": the artificial stress's part of axial_force_n, m_j F^n (R_i + R_j) gradW"});
+    c.push_back({p + "axial_force_repulsion_n", "N",
+                 b.name + ": the repulsive layer's part of axial_force_n (numerics.boundary_repulsion; 0 when off)"});
   }
   const std::vector<io::TimeSeriesColumn> tail = {
       {"kinetic_soil_j", "J", "kinetic energy of the soil"},
@@ -239,6 +264,15 @@ nlohmann::json run_summary(const Scene& scene, const ParticleCounts& counts, Eng
                       {"peak_axial_force_average_definition",
                        "peak over the impact of (1/w) x integral of F_z over the last w of impact time (F_z of each "
                        "step held over it, 0 before the release), w = 0.5 ms or 1 ms; its time: the window's end"},
+                      {"peak_axial_force_parts_n",
+                       {{"stress", x.peak_axial_force_parts.stress(x.peak_axial_force)},
+                        {"viscosity", x.peak_axial_force_parts.viscosity},
+                        {"artificial_stress", x.peak_axial_force_parts.artificial_stress},
+                        {"repulsion", x.peak_axial_force_parts.repulsion}}},
+                      {"peak_axial_force_parts_definition",
+                       "peak_axial_force_n split by the terms of Eq. (16) at its step: stress "
+                       "m_j (sigma_i + sigma_j)/(rho_i rho_j) gradW, artificial viscosity -m_j Pi_ij gradW, artificial "
+                       "stress m_j F^n (R_i + R_j) gradW, repulsive layer; they sum to it"},
                       {"max_penetration_depth_m", x.max_depth},
                       {"max_penetration_depth_time_s", x.max_depth_time},
                       {"max_penetration_depth_definition", "z_surface - z_lowest (SPEC 3)"},

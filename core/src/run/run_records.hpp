@@ -23,6 +23,7 @@ struct BodyExtremes {
   double peak_axial_force = -INFINITY, peak_axial_force_time = 0;
   double max_depth = -INFINITY, max_depth_time = 0;
   double initial_lowest_z = 0;
+  AxialForceParts peak_axial_force_parts;  ///< the split of the peak axial force, at its step
   /// The peak of the axial force's 0.5 ms and 1 ms trailing averages (issue 17 item 2).
   WindowedPeak force_average_0p5ms{kForceAverageWindows[0]}, force_average_1ms{kForceAverageWindows[1]};
   static constexpr double kForceAverageWindows[2] = {5e-4, 1e-3};

@@ -13,7 +13,7 @@ HEADER = ("time_s,kinetic_bodies_j,plastic_dissipated_j,viscous_dissipated_j,ela
           "energy_balance_error_j\n")
 
 
-def make_run(folder, name, peak=1000.0, residual=-1.2, settled=False):
+def make_run(folder, name, peak=1000.0, residual=-1.2, settled=False, parts=None):
     d = os.path.join(folder, name)
     os.makedirs(d)
     summary = {"stop_reason": "free_flight", "bodies": [{
@@ -21,6 +21,8 @@ def make_run(folder, name, peak=1000.0, residual=-1.2, settled=False):
         "peak_axial_force_average_0.5ms_n": peak - 5, "peak_axial_force_average_1ms_n": peak - 15,
         "max_penetration_depth_m": 0.0148, "max_penetration_depth_time_s": 0.0134,
         "final_velocity_z_m_s": 0.61}]}
+    if parts is not None:
+        summary["bodies"][0]["peak_axial_force_parts_n"] = parts
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump(summary, f)
     with open(os.path.join(d, "timeseries.csv"), "w") as f:
@@ -45,6 +47,18 @@ class TreatmentTable(unittest.TestCase):
         self.assertAlmostEqual(row["plastic_dissipated_fraction"], 8.74 / 12)
         self.assertAlmostEqual(row["energy_balance_error_fraction"], -0.1)
         self.assertAlmostEqual(row["end_time_ms"], 36.5)
+
+    def test_the_peaks_split_by_term_is_a_share_of_the_peak_and_absent_in_older_runs(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            parts = {"stress": 975.0, "viscosity": 30.0, "artificial_stress": -5.0, "repulsion": 0.0}
+            new = treatment_table.row_of(make_run(tmp, "new", parts=parts))
+            old = treatment_table.row_of(make_run(tmp, "old"))
+            text = treatment_table.markdown([new, old])
+        self.assertAlmostEqual(new["peak_viscosity_share"], 0.03)
+        self.assertAlmostEqual(new["peak_artificial_stress_share"], -0.005)
+        self.assertIsNone(old["peak_viscosity_share"])
+        self.assertIn("+3.0% / -0.5% |", text)
+        self.assertIn("| – / – |", text)
 
     def test_a_settled_run_counts_from_its_release(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -19,6 +19,7 @@ struct HostRigidBody {
   Vec3<double> initial_velocity, initial_angular_velocity;
   Vec3<double> com_body_frame;   ///< centre of mass in the geometry frame (origin: lowest axis point)
   Vec3<double> force, torque;    ///< of the soil (and walls) on the body, from the last force pass
+  AxialForceParts axial_force_parts;  ///< force.z by term, from the same pass (diagnostic only)
   BodyGeometry geometry;
   double drive_work = 0;         ///< work done by the drive of a prescribed body (J)
 };

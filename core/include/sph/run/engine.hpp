@@ -35,12 +35,23 @@ struct EnergyBudget {
   }
 };
 
+/// A body's axial force F_z split by the terms of the momentum equation (16) that carry it
+/// (issue 17 item 4): the parts of the artificial viscosity (-m_j Pi_ij gradW), of the artificial
+/// stress (m_j F^n (R_i + R_j) gradW) and of the repulsive layer (boundary/repulsive_layer.hpp),
+/// each a sum of m_k a_k,z over the body's particles as F_z is (Eqs. 30-31). The stress part,
+/// m_j (sigma_i + sigma_j)/(rho_i rho_j) gradW, is the rest: stress() = F_z minus the three.
+struct AxialForceParts {
+  double viscosity = 0, artificial_stress = 0, repulsion = 0;
+  double stress(double axial_force) const { return axial_force - viscosity - artificial_stress - repulsion; }
+};
+
 struct BodyDiagnostics {
   Vec3<double> position;          ///< centre of mass (m)
   Vec3<double> velocity;          ///< (m/s)
   Vec3<double> acceleration;      ///< dV/dt at the end of the step, gravity included (m/s^2)
   Vec3<double> force;             ///< force of soil and walls on the body, Eqs. (30)-(31) (N)
   Vec3<double> torque;            ///< about the centre of mass (N m)
+  AxialForceParts axial_force_parts;  ///< force.z by term (N)
   Vec3<double> angular_velocity;  ///< world frame (rad/s)
   Quaternion<double> orientation;
   double lowest_point_z = 0;      ///< lowest world z of the body geometry (m)

@@ -72,6 +72,9 @@ class EngineCore {
   /// body_sums[6b .. 6b+5] (sums of m a over its particles), and the sum of m a over the wall
   /// particles (the walls' action on the rest is minus that).
   void set_loads(const double* body_sums, const Vec3<double>& wall_particle_sum);
+  /// The same pass's split of each body's axial force (AxialForceParts): body b's viscosity,
+  /// artificial-stress and repulsion parts in parts[3b .. 3b+2] (sums of m a_z over its particles).
+  void set_axial_force_parts(const double* parts);
   Vec3<double> wall_force() const { return wall_force_; }
   /// Every body's state and loads (Engine::body_diagnostics), the whole body's in a symmetric
   /// domain (domain.symmetry: the computed share's loads as the whole body's, symmetry.hpp).
