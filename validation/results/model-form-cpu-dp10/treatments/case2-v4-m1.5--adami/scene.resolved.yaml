@@ -22,6 +22,7 @@ numerics:
   neighbour_search: cell_list
   boundary_treatment: adami
   viscosity_sound_speed: p_wave
+  boundary_repulsion: {strength_m2_s2: 0.0, range_dp: 1.0}
 initial_state:
   stress: geostatic
   k0: jaky  # K0 = 0.357212
