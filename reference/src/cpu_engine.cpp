@@ -38,8 +38,9 @@ double CpuEngine::bytes_per_particle(double smoothing_length_ratio, double skin_
   // positions, powers: 17 doubles) + permutation scratch, plus the neighbour list:
   // (4 pi / 3) (2 h/dp + skin)^3 entries of 4 bytes on a lattice, with 30 % headroom for
   // compression; plus the copy save_state() makes for a checkpoint (the ParticleSet, a^n and
-  // the built positions: 26 arrays, about 207 bytes).
-  const double state = 21 * 8 + 17 * 8 + 2 * 8 + 207;
+  // the built positions: 26 arrays, about 207 bytes); plus the symmetric pair loop's sums
+  // (VelocityGradientSum, MomentumSum: 22 doubles) and schedule (3 entries of 4 bytes).
+  const double state = 21 * 8 + 17 * 8 + 2 * 8 + 207 + 22 * 8 + 12;
   const double reach = 2.0 * smoothing_length_ratio + skin_ratio;
   const double neighbours = 4.18879 * reach * reach * reach * 1.3;
   return state + neighbours * 4.0 + 8.0;
@@ -261,6 +262,7 @@ void CpuEngine::build_list_from_built_positions() {
     neighbours_.build_brute_force(pos, radius, owned_);
   else
     neighbours_.build_cell_list(pos, radius, owned_);
+  if (symmetric_pairs()) pair_schedule_.build(pos, neighbours_, owned_);
 }
 
 void CpuEngine::reduce_body_forces() {

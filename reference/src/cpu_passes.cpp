@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "block_sums.hpp"
+#include "sph/reference/pair_schedule.hpp"
 #include "sph/physics/artificial_terms.hpp"
 #include "sph/physics/formulation.hpp"
 #include "sph/physics/pair_terms.hpp"
@@ -43,22 +44,9 @@ void CpuEngine::pass_velocity_gradient(double dt) {
     const auto& kernel = form.kernel;
     const double support2 = kernel.support_radius() * kernel.support_radius();
     const BoundaryParameters<double> boundary = core_.boundary_parameters();
-    ordered_block_sums(owned, 2, true, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
-    for (std::size_t i = first; i < last; ++i) {
-      const KinematicRecord ri = records[i];
+    // The stress update of particle i from its velocity gradient and density rate (Eqs. 15, 21-24).
+    auto update = [&](std::size_t i, const Mat3<double>& velocity_gradient, double density_rate, double* out) {
       const PairSide side_i{p_.kind[i], p_.body_id[i]};
-      Mat3<double> velocity_gradient;
-      double density_rate = 0;
-      for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
-        const KinematicRecord& rj = records[*it];
-        const Vec3<double> x_ij = ri.position - rj.position;
-        const double r2 = norm2(x_ij);
-        if (r2 >= support2 || r2 == 0.0) continue;
-        if (!Boundary::in_strain_rate(side_i, [&] { return PairSide{p_.kind[*it], p_.body_id[*it]}; })) continue;
-        const Vec3<double> grad_w = kernel.gradient_factor(std::sqrt(r2)) * x_ij;
-        accumulate_velocity_gradient(velocity_gradient, density_rate, rj.mass, rj.density, ri.velocity - rj.velocity,
-                                     grad_w);
-      }
       double rho_new = p_.density[i] + dt * density_rate;
       const StressUpdate<double> u = particle_stress_update<Boundary, Model>(
           side_i, Sym3<double>{p_.sxx[i], p_.syy[i], p_.szz[i], p_.sxy[i], p_.syz[i], p_.sxz[i]}, velocity_gradient, dt,
@@ -72,8 +60,60 @@ void CpuEngine::pass_velocity_gradient(double dt) {
       if (!stress_is_finite(stress) || !density_is_sane(rho_new)) out[1] += 1.0;
       const Sym3<double> r = Form::artificial_stress ? artificial_stress(stress, rho_new, eps_as) : Sym3<double>{};
       rxx_[i] = r.xx; ryy_[i] = r.yy; rzz_[i] = r.zz; rxy_[i] = r.xy; ryz_[i] = r.yz; rxz_[i] = r.xz;
+    };
+    if (symmetric_pairs()) {
+      // Each pair once (pair_schedule.hpp): j's term is i's with the masses swapped and v_ij,
+      // gradW negated, exactly the term a gather over j's neighbours computes.
+      std::vector<VelocityGradientSum>& acc = velocity_gradient_sums_;
+      acc.assign(owned, VelocityGradientSum{});
+      pair_schedule_.for_each_pair(neighbours_, [&](std::size_t i, const std::uint32_t* first, const std::uint32_t* last) {
+        const KinematicRecord ri = records[i];
+        const PairSide side_i{p_.kind[i], p_.body_id[i]};
+        VelocityGradientSum own;
+        for (const std::uint32_t* it = first; it != last; ++it) {
+          const std::uint32_t j = *it;
+          const KinematicRecord& rj = records[j];
+          const Vec3<double> x_ij = ri.position - rj.position;
+          const double r2 = norm2(x_ij);
+          if (r2 >= support2 || r2 == 0.0) continue;
+          const PairSide side_j{p_.kind[j], p_.body_id[j]};
+          const bool to_i = Boundary::in_strain_rate(side_i, [&] { return side_j; });
+          const bool to_j = j < owned && Boundary::in_strain_rate(side_j, [&] { return side_i; });
+          if (!to_i && !to_j) continue;
+          const Vec3<double> grad_w = kernel.gradient_factor(std::sqrt(r2)) * x_ij;
+          const Vec3<double> v_ij = ri.velocity - rj.velocity;
+          if (to_i) accumulate_velocity_gradient(own.velocity_gradient, own.density_rate, rj.mass, rj.density, v_ij, grad_w);
+          if (to_j)
+            accumulate_velocity_gradient(acc[j].velocity_gradient, acc[j].density_rate, ri.mass, ri.density, -v_ij,
+                                         -grad_w);
+        }
+        acc[i].velocity_gradient += own.velocity_gradient;
+        acc[i].density_rate += own.density_rate;
+      });
+      ordered_block_sums(owned, 2, false, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
+        for (std::size_t i = first; i < last; ++i) update(i, acc[i].velocity_gradient, acc[i].density_rate, out);
+      });
+    } else {
+      ordered_block_sums(owned, 2, true, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
+        for (std::size_t i = first; i < last; ++i) {
+          const KinematicRecord ri = records[i];
+          const PairSide side_i{p_.kind[i], p_.body_id[i]};
+          Mat3<double> velocity_gradient;
+          double density_rate = 0;
+          for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
+            const KinematicRecord& rj = records[*it];
+            const Vec3<double> x_ij = ri.position - rj.position;
+            const double r2 = norm2(x_ij);
+            if (r2 >= support2 || r2 == 0.0) continue;
+            if (!Boundary::in_strain_rate(side_i, [&] { return PairSide{p_.kind[*it], p_.body_id[*it]}; })) continue;
+            const Vec3<double> grad_w = kernel.gradient_factor(std::sqrt(r2)) * x_ij;
+            accumulate_velocity_gradient(velocity_gradient, density_rate, rj.mass, rj.density,
+                                         ri.velocity - rj.velocity, grad_w);
+          }
+          update(i, velocity_gradient, density_rate, out);
+        }
+      });
     }
-    });
   });
   p_.density.swap(density_next_);  // ghost densities are stale until the next refresh
   global_sum(sums, 2);
@@ -121,53 +161,126 @@ void CpuEngine::pass_momentum() {
       r.tensile = rxx_[k] != 0.0 || ryy_[k] != 0.0 || rzz_[k] != 0.0 || rxy_[k] != 0.0 || ryz_[k] != 0.0 ||
                   rxz_[k] != 0.0;
     }
-    ordered_block_sums(owned, totals.size(), true, block_partials_, totals.data(),
-                       [&](std::size_t first, std::size_t last, double* out) {
-    for (std::size_t i = first; i < last; ++i) {
+    // a_i from its sums: gravity on soil (bodies get M g in their own equation of motion), and
+    // the shares of the step's reductions.
+    auto finish = [&](std::size_t i, MomentumSum sum, double* out) {
       const MomentumRecord& ri = records[i];
       const PairSide side_i{ri.kind, ri.body_id};
-      if (side_i.is(ParticleKind::wall) && !walls) {
-        ax_[i] = ay_[i] = az_[i] = 0.0;
-        continue;
-      }
-      Vec3<double> acc{}, viscous{}, artificial{}, repulsion{};
-      for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
-        const MomentumRecord& rj = records[*it];
-        const PairSide side_j{rj.kind, rj.body_id};
-        if (!Boundary::in_momentum(side_i, [&] { return side_j; })) continue;
-        const Vec3<double> x_ij = ri.point.position - rj.point.position;
-        const double r2 = norm2(x_ij);
-        if (r2 >= support2 || r2 == 0.0) continue;
-        const double r = std::sqrt(r2);
-        const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
-        // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
-        const double w = Form::artificial_stress && (ri.tensile || rj.tensile) ? kernel.value(r) : 0.0;
-        MomentumPoint<double> point_i = ri.point, point_j = rj.point;
-        Boundary::present(side_i, point_i, side_j, point_j);
-        const MomentumPair<double> pair =
-            momentum_pair<double, Form::artificial_stress>(point_i, point_j, rj.mass, w, grad_w, prm);
-        const Vec3<double> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
-        acc += pair.acceleration + extra;
-        repulsion += extra;
-        viscous += pair.viscous_acceleration;
-        artificial += pair.artificial_stress_acceleration;
-      }
-      // Gravity acts on soil here; bodies get M g in their own equation of motion.
-      if (side_i.is(ParticleKind::soil)) acc.z -= g;
+      if (side_i.is(ParticleKind::soil)) sum.acceleration.z -= g;
+      const Vec3<double>& acc = sum.acceleration;
       ax_[i] = acc.x; ay_[i] = acc.y; az_[i] = acc.z;
-      out[0] += ri.mass * dot(ri.point.velocity, viscous);
-      out[2] += ri.mass * dot(ri.point.velocity, artificial);
+      out[0] += ri.mass * dot(ri.point.velocity, sum.viscous);
+      out[2] += ri.mass * dot(ri.point.velocity, sum.artificial_stress);
       if (side_i.is(ParticleKind::soil)) {
-        out[1] += ri.mass * dot(acc, viscous);
-        out[3] += ri.mass * dot(acc, artificial);
+        out[1] += ri.mass * dot(acc, sum.viscous);
+        out[3] += ri.mass * dot(acc, sum.artificial_stress);
       } else if (side_i.is(ParticleKind::body)) {
         double* parts = out + 4 + 3 * static_cast<std::size_t>(ri.body_id);
-        parts[0] += ri.mass * viscous.z;
-        parts[1] += ri.mass * artificial.z;
-        parts[2] += ri.mass * repulsion.z;
+        parts[0] += ri.mass * sum.viscous.z;
+        parts[1] += ri.mass * sum.artificial_stress.z;
+        parts[2] += ri.mass * sum.repulsion.z;
       }
+    };
+    auto skipped = [&](const MomentumRecord& r) { return r.kind == static_cast<std::uint8_t>(ParticleKind::wall) && !walls; };
+    if (symmetric_pairs()) {
+      // Each pair once (pair_schedule.hpp): j's terms are i's with the masses swapped and gradW
+      // negated (MomentumPairShared, pair_terms.hpp), exactly what a gather over j's neighbours adds.
+      std::vector<MomentumSum>& acc = momentum_sums_;
+      acc.assign(owned, MomentumSum{});
+      pair_schedule_.for_each_pair(neighbours_, [&](std::size_t i, const std::uint32_t* first, const std::uint32_t* last) {
+        const MomentumRecord& ri = records[i];
+        const PairSide side_i{ri.kind, ri.body_id};
+        const bool skip_i = skipped(ri);
+        MomentumSum own;
+        for (const std::uint32_t* it = first; it != last; ++it) {
+          const std::uint32_t j = *it;
+          const MomentumRecord& rj = records[j];
+          const PairSide side_j{rj.kind, rj.body_id};
+          const bool to_i = !skip_i && Boundary::in_momentum(side_i, [&] { return side_j; });
+          const bool to_j = j < owned && !skipped(rj) && Boundary::in_momentum(side_j, [&] { return side_i; });
+          if (!to_i && !to_j) continue;
+          const Vec3<double> x_ij = ri.point.position - rj.point.position;
+          const double r2 = norm2(x_ij);
+          if (r2 >= support2 || r2 == 0.0) continue;
+          const double r = std::sqrt(r2);
+          const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
+          const double w = Form::artificial_stress && (ri.tensile || rj.tensile) ? kernel.value(r) : 0.0;
+          MomentumPoint<double> point_i = ri.point, point_j = rj.point;
+          Boundary::present(side_i, point_i, side_j, point_j);
+          const MomentumPairShared<double> pair =
+              momentum_pair_shared<double, Form::artificial_stress>(point_i, point_j, w, prm);
+          const Vec3<double> bracket_grad_w = mul(pair.bracket, grad_w);
+          const Vec3<double> r_grad_w =
+              Form::artificial_stress ? mul(pair.artificial_stress_sum, grad_w) : Vec3<double>{};
+          if (to_i) {
+            const Vec3<double> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
+            own.acceleration += rj.mass * bracket_grad_w + extra;
+            own.repulsion += extra;
+            own.viscous += (-rj.mass * pair.viscosity) * grad_w;
+            if (Form::artificial_stress) own.artificial_stress += (rj.mass * pair.artificial_stress_factor) * r_grad_w;
+          }
+          if (to_j) {
+            MomentumSum& sj = acc[j];
+            const Vec3<double> extra = Boundary::extra_acceleration(side_j, side_i, -x_ij, r, rj.mass, ri.mass, prm);
+            sj.acceleration += -(ri.mass * bracket_grad_w) + extra;
+            sj.repulsion += extra;
+            sj.viscous += -((-ri.mass * pair.viscosity) * grad_w);
+            if (Form::artificial_stress)
+              sj.artificial_stress += -((ri.mass * pair.artificial_stress_factor) * r_grad_w);
+          }
+        }
+        MomentumSum& si = acc[i];
+        si.acceleration += own.acceleration;
+        si.viscous += own.viscous;
+        si.artificial_stress += own.artificial_stress;
+        si.repulsion += own.repulsion;
+      });
+      ordered_block_sums(owned, totals.size(), false, block_partials_, totals.data(),
+                         [&](std::size_t first, std::size_t last, double* out) {
+                           for (std::size_t i = first; i < last; ++i) {
+                             if (skipped(records[i])) {
+                               ax_[i] = ay_[i] = az_[i] = 0.0;
+                               continue;
+                             }
+                             finish(i, acc[i], out);
+                           }
+                         });
+    } else {
+      ordered_block_sums(owned, totals.size(), true, block_partials_, totals.data(),
+                         [&](std::size_t first, std::size_t last, double* out) {
+        for (std::size_t i = first; i < last; ++i) {
+          const MomentumRecord& ri = records[i];
+          const PairSide side_i{ri.kind, ri.body_id};
+          if (skipped(ri)) {
+            ax_[i] = ay_[i] = az_[i] = 0.0;
+            continue;
+          }
+          MomentumSum sum;
+          for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
+            const MomentumRecord& rj = records[*it];
+            const PairSide side_j{rj.kind, rj.body_id};
+            if (!Boundary::in_momentum(side_i, [&] { return side_j; })) continue;
+            const Vec3<double> x_ij = ri.point.position - rj.point.position;
+            const double r2 = norm2(x_ij);
+            if (r2 >= support2 || r2 == 0.0) continue;
+            const double r = std::sqrt(r2);
+            const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
+            // R_i + R_j = 0 when neither is in tension: W (for F^n) is then not needed.
+            const double w = Form::artificial_stress && (ri.tensile || rj.tensile) ? kernel.value(r) : 0.0;
+            MomentumPoint<double> point_i = ri.point, point_j = rj.point;
+            Boundary::present(side_i, point_i, side_j, point_j);
+            const MomentumPair<double> pair =
+                momentum_pair<double, Form::artificial_stress>(point_i, point_j, rj.mass, w, grad_w, prm);
+            const Vec3<double> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
+            sum.acceleration += pair.acceleration + extra;
+            sum.repulsion += extra;
+            sum.viscous += pair.viscous_acceleration;
+            sum.artificial_stress += pair.artificial_stress_acceleration;
+          }
+          finish(i, sum, out);
+        }
+      });
     }
-    });
   });
   global_sum(totals.data(), totals.size());
   viscous_powers_ = {totals[0], totals[1]};

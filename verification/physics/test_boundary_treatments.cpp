@@ -80,7 +80,9 @@ TEST(BoundaryTreatments, PairForcesAreEqualAndOppositeForEveryTreatmentAndPairKi
                                                           side(kj, kj == ParticleKind::body ? 0 : -1), pj, 0.0121,
                                                           repulsion);
         const bool mirror_without_soil = std::string(Boundary::name) == "mirror" && ki != ParticleKind::soil;
-        if (!mirror_without_soil) EXPECT_GT(scale, 0.0) << "the pair must exert a force";  // (mirror: no stress there)
+        if (!mirror_without_soil) {  // (mirror: no stress there)
+          EXPECT_GT(scale, 0.0) << "the pair must exert a force";
+        }
         EXPECT_LE(sph::norm(net), kRoundOff * scale) << "kinds " << int(ki) << " " << int(kj) << ", repulsion " << repulsion;
       }
     });

@@ -157,6 +157,14 @@ constexpr double kMomentumRoundOff = 1e-10;
 /// and six below the second.
 constexpr double kRankCountRoundOff = 1e-10;
 
+/// The CPU engine's two pair loops (CpuEngineOptions::pair_loop: each pair once and added to
+/// both, or each particle over its own neighbours): the same pair terms, bit for bit
+/// (MomentumPairShared, pair_terms.hpp), added in another order, so as kRankCountRoundOff.
+/// Measured (test_pair_loop, 80 steps of an oblique impact): 4e-16 of the peak force, 6e-15 dp
+/// in positions, 3e-14 of the largest v_z, under every treatment. A pair added to one side only,
+/// or with the wrong sign, moves the body force by its whole share.
+constexpr double kPairOrderRoundOff = kRankCountRoundOff;
+
 /// A half or quarter domain (domain.symmetry) against the full one, CPU engine (double): the
 /// computed particles sum the same pair terms as the full run's particles beyond the planes, the
 /// ghosts' terms in the ghosts' order rather than the mirrored particles', and the full run is
@@ -235,6 +243,7 @@ using sph::verification::tol::kMomentumRoundOff;
 using sph::verification::tol::kMomentumRoundOffFloat;
 using sph::verification::tol::kRankCountRoundOff;
 using sph::verification::tol::kMirrorRoundOff;
+using sph::verification::tol::kPairOrderRoundOff;
 using sph::verification::tol::kGpuComparisonSteps;
 using sph::verification::tol::gpu_field_tolerance;
 using sph::verification::tol::kGpuImpactDuration;

@@ -50,6 +50,42 @@ struct MomentumPair {
   T artificial_stress_power = T(0); ///< v_i . a_as = m_j F^n v_i . (R_i + R_j) gradW
 };
 
+/// What the pair term of Eq. (16) has the same for i and for j: the bracket
+///   B_ij = (sigma_i + sigma_j)/(rho_i rho_j) - Pi_ij I + F_ij^n (R_i + R_j),
+/// and its parts Pi_ij and F_ij^n (R_i + R_j). B_ji = B_ij bit for bit (every input enters
+/// symmetrically: sums, products and v_ij . x_ij = v_ji . x_ji are commutative or exact under
+/// negation), and grad_j W_ji = -grad_i W_ij exactly, so a loop that visits each pair once
+/// (the CPU engine's symmetric pair loop) gives both particles exactly the terms a loop over
+/// each particle's neighbours gives them: a_ij = m_j B gradW, a_ji = -(m_i B gradW).
+template <class T>
+struct MomentumPairShared {
+  Sym3<T> bracket;                   ///< B_ij
+  T viscosity = T(0);                ///< Pi_ij
+  T artificial_stress_factor = T(0); ///< F_ij^n (0 without the artificial stress)
+  Sym3<T> artificial_stress_sum;     ///< R_i + R_j
+};
+
+template <class T, bool ArtificialStress = true>
+SPH_HD MomentumPairShared<T> momentum_pair_shared(const MomentumPoint<T>& pi, const MomentumPoint<T>& pj, T w_r,
+                                                  const MomentumParameters<T>& prm) {
+  const Vec3<T> x_ij = pi.position - pj.position;
+  const Vec3<T> v_ij = pi.velocity - pj.velocity;
+  MomentumPairShared<T> out;
+  out.viscosity = artificial_viscosity(dot(v_ij, x_ij), norm2(x_ij), prm.smoothing_length,
+                                       T(0.5) * (pi.sound_speed + pj.sound_speed),
+                                       T(0.5) * (pi.density + pj.density), prm.viscosity_alpha, prm.viscosity_beta);
+  const T inv_rho_ij = T(1) / (pi.density * pj.density);
+  out.bracket = inv_rho_ij * (pi.stress + pj.stress) + Sym3<T>::identity(-out.viscosity);
+  if constexpr (ArtificialStress) {
+    out.artificial_stress_factor = artificial_stress_factor(w_r, prm.inv_w_dp, prm.artificial_stress_exponent);
+    out.artificial_stress_sum = pi.artificial_stress + pj.artificial_stress;
+    out.bracket = out.bracket + out.artificial_stress_factor * out.artificial_stress_sum;
+  } else {
+    (void)w_r;
+  }
+  return out;
+}
+
 /// Momentum equation (16):
 ///   dv_i/dt += m_j [ (sigma_i + sigma_j)/(rho_i rho_j) - Pi_ij I + F_ij^n (R_i + R_j) ] . gradW.
 /// The bracket is symmetric in (i, j) and gradW antisymmetric, so m_i a_ij = -m_j a_ji exactly.
@@ -57,27 +93,16 @@ struct MomentumPair {
 template <class T, bool ArtificialStress = true>
 SPH_HD MomentumPair<T> momentum_pair(const MomentumPoint<T>& pi, const MomentumPoint<T>& pj, T m_j, T w_r,
                                      Vec3<T> grad_w, const MomentumParameters<T>& prm) {
-  const Vec3<T> x_ij = pi.position - pj.position;
-  const Vec3<T> v_ij = pi.velocity - pj.velocity;
-  const T viscosity = artificial_viscosity(dot(v_ij, x_ij), norm2(x_ij), prm.smoothing_length,
-                                           T(0.5) * (pi.sound_speed + pj.sound_speed),
-                                           T(0.5) * (pi.density + pj.density), prm.viscosity_alpha,
-                                           prm.viscosity_beta);
-  const T inv_rho_ij = T(1) / (pi.density * pj.density);
-  Sym3<T> bracket = inv_rho_ij * (pi.stress + pj.stress) + Sym3<T>::identity(-viscosity);
+  const MomentumPairShared<T> s = momentum_pair_shared<T, ArtificialStress>(pi, pj, w_r, prm);
   MomentumPair<T> out;
   if constexpr (ArtificialStress) {
-    const T fn = artificial_stress_factor(w_r, prm.inv_w_dp, prm.artificial_stress_exponent);
-    bracket = bracket + fn * (pi.artificial_stress + pj.artificial_stress);
-    out.artificial_stress_acceleration = (m_j * fn) * mul(pi.artificial_stress + pj.artificial_stress, grad_w);
-    out.artificial_stress_power =
-        m_j * fn * dot(pi.velocity, mul(pi.artificial_stress + pj.artificial_stress, grad_w));
-  } else {
-    (void)w_r;
+    const Vec3<T> r_grad_w = mul(s.artificial_stress_sum, grad_w);
+    out.artificial_stress_acceleration = (m_j * s.artificial_stress_factor) * r_grad_w;
+    out.artificial_stress_power = m_j * s.artificial_stress_factor * dot(pi.velocity, r_grad_w);
   }
-  out.acceleration = m_j * mul(bracket, grad_w);
-  out.viscous_acceleration = (-m_j * viscosity) * grad_w;
-  out.viscous_power = -m_j * viscosity * dot(pi.velocity, grad_w);
+  out.acceleration = m_j * mul(s.bracket, grad_w);
+  out.viscous_acceleration = (-m_j * s.viscosity) * grad_w;
+  out.viscous_power = -m_j * s.viscosity * dot(pi.velocity, grad_w);
   return out;
 }
 

@@ -35,6 +35,12 @@ struct Mat3 {
   T m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
 };
 
+template <class T> SPH_HD Mat3<T>& operator+=(Mat3<T>& a, const Mat3<T>& b) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.m[r][c] += b.m[r][c];
+  return a;
+}
+
 /// Outer-product accumulation M += s * a b^T.
 template <class T> SPH_HD void add_outer(Mat3<T>& M, T s, Vec3<T> a, Vec3<T> b) {
   for (int r = 0; r < 3; ++r)

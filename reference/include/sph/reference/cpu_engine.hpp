@@ -46,6 +46,7 @@
 #include "sph/bodies/host_rigid_body.hpp"
 #include "sph/reference/cpu_domain.hpp"
 #include "sph/reference/neighbour_list.hpp"
+#include "sph/reference/pair_schedule.hpp"
 #include "sph/run/engine.hpp"
 #include "sph/run/engine_core.hpp"
 #include "sph/scene/scene.hpp"
@@ -54,12 +55,19 @@ namespace sph::reference {
 
 class MirrorDomain;
 
+/// How the neighbour passes visit pairs: `symmetric` computes each pair's term once and adds it
+/// to both particles (pair_schedule.hpp, same bits for any thread count); `gather` has each
+/// particle sum over its own neighbours (every pair twice, as the GPU engine does). The two agree
+/// to round-off (CpuPairLoop tests); symmetric is about twice as fast.
+enum class PairLoop { symmetric, gather };
+
 struct CpuEngineOptions {
   int threads = 0;                    ///< 0: OpenMP default
   double skin_ratio = 0.3;            ///< Verlet skin in dp
   bool track_wall_reaction = false;   ///< also evaluate forces on wall particles (momentum tests)
   bool sort_particles = true;         ///< reorder particles by cell at each list rebuild
   bool specialise_terms = true;       ///< passes for the scene's terms only (GpuEngineOptions::specialise_terms)
+  PairLoop pair_loop = PairLoop::symmetric;
   /// Run as one subdomain of a decomposed bed (not owned; must outlive the engine). nullptr: alone.
   CpuDomain* domain = nullptr;
 };
@@ -77,6 +85,17 @@ struct MomentumRecord {
   std::int32_t body_id;
   std::uint8_t kind;
   bool tensile;  ///< R != 0 (some principal stress in tension)
+};
+
+/// Pass A's sums of one particle (Eqs. 15, 23-24).
+struct VelocityGradientSum {
+  Mat3<double> velocity_gradient;
+  double density_rate = 0;
+};
+
+/// Pass B's sums of one particle: dv/dt and its viscous, artificial-stress and repulsion parts.
+struct MomentumSum {
+  Vec3<double> acceleration{}, viscous{}, artificial_stress{}, repulsion{};
 };
 
 class CpuEngine final : public Engine {
@@ -208,8 +227,12 @@ class CpuEngine final : public Engine {
   std::vector<double> x_built_, y_built_, z_built_;   // positions at the last list build
   std::vector<KinematicRecord> kinematic_records_;  // pass A scratch
   std::vector<MomentumRecord> momentum_records_;    // pass B scratch
+  std::vector<VelocityGradientSum> velocity_gradient_sums_;  // pass A sums (symmetric pair loop)
+  std::vector<MomentumSum> momentum_sums_;                   // pass B sums (symmetric pair loop)
   NeighbourList neighbours_;
+  PairSchedule pair_schedule_;  // the list's pairs, once each (symmetric pair loop)
   bool brute_force_ = false;
+  bool symmetric_pairs() const { return options_.pair_loop == PairLoop::symmetric; }
   std::size_t list_builds_ = 0;
   double h_ = 0, dp_ = 0;
   std::size_t owned_ = 0;        // particles integrated here (all of them without a domain)
