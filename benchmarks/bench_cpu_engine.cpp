@@ -1,6 +1,7 @@
 // CPU reference engine speed: one full time step (both neighbour passes, constitutive
 // update, integration, body reduction, neighbour-list upkeep) on a footpad impact at the
-// default h/dp = 1.7, float64. Reports particle-steps per second (soil + wall + body
+// default h/dp = 1.7, float64, with the default symmetric pair loop and (BM_CpuEngineStepGather)
+// the gather loop (CpuEngineOptions::pair_loop). Reports particle-steps per second (soil + wall + body
 // particles x steps / wall seconds) and host bytes per particle.
 //
 //   ./build/benchmarks/bench_cpu_engine --benchmark_counters_tabular=true
@@ -29,10 +30,12 @@ sph::Scene footpad_scene(double dp) {
   return s;
 }
 
-void BM_CpuEngineStep(benchmark::State& state) {
+void engine_step(benchmark::State& state, sph::reference::PairLoop loop) {
   const double dp = static_cast<double>(state.range(0)) * 1e-4;
   const sph::Scene scene = footpad_scene(dp);
-  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene));
+  sph::reference::CpuEngineOptions options;
+  options.pair_loop = loop;
+  sph::reference::CpuEngine engine(scene, sph::generate_particles(scene), options);
   engine.release_bodies();
   for (int s = 0; s < 20; ++s) engine.step();  // into contact, neighbour lists warm
   const auto builds0 = engine.neighbour_list_builds();
@@ -45,9 +48,17 @@ void BM_CpuEngineStep(benchmark::State& state) {
   state.counters["list_builds_per_step"] =
       static_cast<double>(engine.neighbour_list_builds() - builds0) / static_cast<double>(state.iterations());
   state.counters["threads"] = omp_get_max_threads();
-  state.SetLabel(std::string("float64 h/dp=1.7 commit ") + sph::io::build_commit());
+  state.SetLabel(std::string("float64 h/dp=1.7 pair loop ") +
+                 (loop == sph::reference::PairLoop::symmetric ? "symmetric" : "gather") + " commit " +
+                 sph::io::build_commit());
 }
+
+/// The default engine (symmetric pair loop); range(0): dp in 0.1 mm.
+void BM_CpuEngineStep(benchmark::State& state) { engine_step(state, sph::reference::PairLoop::symmetric); }
+/// The gather pair loop (every pair twice), for comparison.
+void BM_CpuEngineStepGather(benchmark::State& state) { engine_step(state, sph::reference::PairLoop::gather); }
 BENCHMARK(BM_CpuEngineStep)->Arg(50)->Arg(40)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+BENCHMARK(BM_CpuEngineStepGather)->Arg(50)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 
 }  // namespace
 

@@ -8,7 +8,7 @@
 # and creates energy), 21 runs; and case 2 also from a stress-free bed settled for 50 ms under
 # each, 3 more, 24 in all. The CPU study at dp = 10 mm is data/studies/model-form-cpu.yaml; this
 # one is the same comparison 2.5x finer, and the spacing ladder of the leading treatments is
-# data/studies/model-form-ladder-gpu.yaml.
+# data/studies/convergence-model-form-case2.yaml and -case7.yaml.
 #
 #   bash scripts/gpu-study.sh data/studies/model-form-gpu.yaml          # on the GPU machine
 #   tar xzf study-model-form-gpu.tar.gz -C runs/                        # back here

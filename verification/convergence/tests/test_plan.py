@@ -49,7 +49,7 @@ class PaperStudies(unittest.TestCase):
     def test_quarter_domain_beds_are_even_across_the_mirror_planes(self):
         # domain.symmetry quarter: the planes x, y through the bed centre fall between particles,
         # so x and y are an even number of spacings (0.6 m at 8 mm is 75: 76 here), z any number.
-        s, p = load("model-form-ladder-case2.yaml")
+        s, p = load("convergence-model-form-case2.yaml")
         for run in p.runs.values():
             nx, ny, nz = (round(side / run.dp) for side in run.scene_doc["domain"]["bed_size_m"])
             self.assertEqual((nx % 2, ny % 2), (0, 0), run.label)

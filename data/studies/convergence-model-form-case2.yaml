@@ -7,13 +7,13 @@
 # penetration depth per treatment (verification/convergence/README.md). The bed is rounded to
 # whole spacings at each level (bed_snap: nearest; at most 0.6 %, recorded per run).
 #
-#   bash scripts/gpu-studies.sh 560 data/studies/model-form-ladder-case2.yaml    # on the GPU machine
-#   /usr/bin/python3 verification/convergence/converge.py data/studies/model-form-ladder-case2.yaml --no-run
+#   bash scripts/gpu-studies.sh 560 data/studies/convergence-model-form-case2.yaml    # on the GPU machine
+#   /usr/bin/python3 verification/convergence/converge.py data/studies/convergence-model-form-case2.yaml --no-run
 #
 # Cost (not measured): 4.0 M soil particles at dp = 2 mm (quarter), dt about 1.1e-5 s; case 2
 # stops near 25 ms (about 2 300 steps, 1e10 particle-steps, about 1 min a treatment on one H100),
 # case 7 may run to 0.15 s (13 600 steps, 5.4e10 particle-steps, about 5 min a treatment).
-name: model-form-ladder-case2
+name: convergence-model-form-case2
 description: >-
   Paper case 2 (1.5 kg, 4 m/s) at dp = 8, 5.66, 4, 2.83 and 2 mm, quarter domain with the early stop, under the
   constitutive_points, adami and dynamic_pressure boundary treatments: observed order,
@@ -21,8 +21,8 @@ description: >-
   per treatment.
 base_scene: data/scenes/paper/footpad-case2-v4-m1.5.yaml
 engine: gpu
-output_root: runs/model-form-ladder-case2
-results_dir: validation/results/model-form-ladder-case2
+output_root: runs/convergence-model-form-case2
+results_dir: validation/results/convergence-model-form-case2
 quantities: [peak_axial_force_n, max_penetration_depth_m]
 bed_snap: nearest
 overrides:
