@@ -235,7 +235,10 @@ void CpuEngine::rebuild_neighbours() {
   }
   if (options_.sort_particles && !brute_force_) {
     const PositionArrays pos{p_.x.data(), p_.y.data(), p_.z.data(), p_.size()};
-    const std::vector<std::uint32_t> order = spatial_order(pos, CellGrid::covering(pos, radius));
+    // The cells of the list build (NeighbourList::kCellsPerRadius): its visits then meet
+    // neighbours in index order and the lists need no sort.
+    const std::vector<std::uint32_t> order =
+        spatial_order(pos, CellGrid::covering(pos, radius / static_cast<double>(NeighbourList::kCellsPerRadius)));
     auto apply = [&order](auto& v) { permute(v, order); };
     apply(p_.x); apply(p_.y); apply(p_.z); apply(p_.vx); apply(p_.vy); apply(p_.vz);
     apply(p_.mass); apply(p_.density); apply(p_.sxx); apply(p_.syy); apply(p_.szz);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "block_sums.hpp"
+#include "support_batches.hpp"
 #include "sph/reference/pair_schedule.hpp"
 #include "sph/physics/artificial_terms.hpp"
 #include "sph/physics/formulation.hpp"
@@ -70,23 +71,20 @@ void CpuEngine::pass_velocity_gradient(double dt) {
         const KinematicRecord ri = records[i];
         const PairSide side_i{p_.kind[i], p_.body_id[i]};
         VelocityGradientSum own;
-        for (const std::uint32_t* it = first; it != last; ++it) {
-          const std::uint32_t j = *it;
+        for_each_in_support(first, last, ri.position, [&](std::uint32_t j) { return records[j].position; }, kernel,
+                            support2, [&](std::uint32_t j, const Vec3<double>& x_ij, double, double gradient_factor) {
           const KinematicRecord& rj = records[j];
-          const Vec3<double> x_ij = ri.position - rj.position;
-          const double r2 = norm2(x_ij);
-          if (r2 >= support2 || r2 == 0.0) continue;
           const PairSide side_j{p_.kind[j], p_.body_id[j]};
           const bool to_i = Boundary::in_strain_rate(side_i, [&] { return side_j; });
           const bool to_j = j < owned && Boundary::in_strain_rate(side_j, [&] { return side_i; });
-          if (!to_i && !to_j) continue;
-          const Vec3<double> grad_w = kernel.gradient_factor(std::sqrt(r2)) * x_ij;
+          if (!to_i && !to_j) return;
+          const Vec3<double> grad_w = gradient_factor * x_ij;
           const Vec3<double> v_ij = ri.velocity - rj.velocity;
           if (to_i) accumulate_velocity_gradient(own.velocity_gradient, own.density_rate, rj.mass, rj.density, v_ij, grad_w);
           if (to_j)
             accumulate_velocity_gradient(acc[j].velocity_gradient, acc[j].density_rate, ri.mass, ri.density, -v_ij,
                                          -grad_w);
-        }
+        });
         acc[i].velocity_gradient += own.velocity_gradient;
         acc[i].density_rate += own.density_rate;
       });
@@ -187,48 +185,52 @@ void CpuEngine::pass_momentum() {
       // negated (MomentumPairShared, pair_terms.hpp), exactly what a gather over j's neighbours adds.
       std::vector<MomentumSum>& acc = momentum_sums_;
       acc.assign(owned, MomentumSum{});
+      const bool repulsion = prm.repulsion_strength > 0.0;  // the repulsive layer is on
       pair_schedule_.for_each_pair(neighbours_, [&](std::size_t i, const std::uint32_t* first, const std::uint32_t* last) {
         const MomentumRecord& ri = records[i];
         const PairSide side_i{ri.kind, ri.body_id};
         const bool skip_i = skipped(ri);
         MomentumSum own;
-        for (const std::uint32_t* it = first; it != last; ++it) {
-          const std::uint32_t j = *it;
+        for_each_in_support(first, last, ri.point.position, [&](std::uint32_t j) { return records[j].point.position; },
+                            kernel, support2,
+                            [&](std::uint32_t j, const Vec3<double>& x_ij, double r, double gradient_factor) {
           const MomentumRecord& rj = records[j];
           const PairSide side_j{rj.kind, rj.body_id};
           const bool to_i = !skip_i && Boundary::in_momentum(side_i, [&] { return side_j; });
           const bool to_j = j < owned && !skipped(rj) && Boundary::in_momentum(side_j, [&] { return side_i; });
-          if (!to_i && !to_j) continue;
-          const Vec3<double> x_ij = ri.point.position - rj.point.position;
-          const double r2 = norm2(x_ij);
-          if (r2 >= support2 || r2 == 0.0) continue;
-          const double r = std::sqrt(r2);
-          const Vec3<double> grad_w = kernel.gradient_factor(r) * x_ij;
-          const double w = Form::artificial_stress && (ri.tensile || rj.tensile) ? kernel.value(r) : 0.0;
+          if (!to_i && !to_j) return;
+          const Vec3<double> grad_w = gradient_factor * x_ij;
           MomentumPoint<double> point_i = ri.point, point_j = rj.point;
           Boundary::present(side_i, point_i, side_j, point_j);
+          // R_i + R_j = 0 when neither is in tension: the R term is then exactly zero, not computed.
+          const bool tensile = Form::artificial_stress && (ri.tensile || rj.tensile);
           const MomentumPairShared<double> pair =
-              momentum_pair_shared<double, Form::artificial_stress>(point_i, point_j, w, prm);
+              tensile ? momentum_pair_shared<double, true>(point_i, point_j, kernel.value(r), prm)
+                      : momentum_pair_shared<double, false>(point_i, point_j, 0.0, prm);
           const Vec3<double> bracket_grad_w = mul(pair.bracket, grad_w);
-          const Vec3<double> r_grad_w =
-              Form::artificial_stress ? mul(pair.artificial_stress_sum, grad_w) : Vec3<double>{};
+          const Vec3<double> r_grad_w = tensile ? mul(pair.artificial_stress_sum, grad_w) : Vec3<double>{};
           if (to_i) {
-            const Vec3<double> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
-            own.acceleration += rj.mass * bracket_grad_w + extra;
-            own.repulsion += extra;
+            own.acceleration += rj.mass * bracket_grad_w;
             own.viscous += (-rj.mass * pair.viscosity) * grad_w;
-            if (Form::artificial_stress) own.artificial_stress += (rj.mass * pair.artificial_stress_factor) * r_grad_w;
+            if (tensile) own.artificial_stress += (rj.mass * pair.artificial_stress_factor) * r_grad_w;
+            if (repulsion) {
+              const Vec3<double> extra = Boundary::extra_acceleration(side_i, side_j, x_ij, r, ri.mass, rj.mass, prm);
+              own.acceleration += extra;
+              own.repulsion += extra;
+            }
           }
           if (to_j) {
             MomentumSum& sj = acc[j];
-            const Vec3<double> extra = Boundary::extra_acceleration(side_j, side_i, -x_ij, r, rj.mass, ri.mass, prm);
-            sj.acceleration += -(ri.mass * bracket_grad_w) + extra;
-            sj.repulsion += extra;
+            sj.acceleration += -(ri.mass * bracket_grad_w);
             sj.viscous += -((-ri.mass * pair.viscosity) * grad_w);
-            if (Form::artificial_stress)
-              sj.artificial_stress += -((ri.mass * pair.artificial_stress_factor) * r_grad_w);
+            if (tensile) sj.artificial_stress += -((ri.mass * pair.artificial_stress_factor) * r_grad_w);
+            if (repulsion) {
+              const Vec3<double> extra = Boundary::extra_acceleration(side_j, side_i, -x_ij, r, rj.mass, ri.mass, prm);
+              sj.acceleration += extra;
+              sj.repulsion += extra;
+            }
           }
-        }
+        });
         MomentumSum& si = acc[i];
         si.acceleration += own.acceleration;
         si.viscous += own.viscous;

@@ -57,7 +57,9 @@ std::vector<std::uint32_t> spatial_order(const PositionArrays& p, const CellGrid
 void NeighbourList::build_cell_list(const PositionArrays& p, double radius, std::size_t rows) {
   if (p.count >= 0xFFFFFFFFu) throw std::runtime_error("neighbour list: more than 2^32-1 particles");
   radius_ = radius;
-  const CellGrid grid = CellGrid::covering(p, radius);
+  // Cells of radius / kCellsPerRadius: the 5 x 5 x 5 cells around a particle's cover its sphere
+  // with 125/8 = 15.6 r^3 of candidates against 27 r^3 for cells of the radius.
+  const CellGrid grid = CellGrid::covering(p, radius / static_cast<double>(kCellsPerRadius));
   const std::size_t n = p.count, ncell = grid.cell_count();
   const std::size_t m = std::min(rows, n);  // particles that get a list
   // Counting sort of particle indices by cell.
@@ -73,40 +75,53 @@ void NeighbourList::build_cell_list(const PositionArrays& p, double radius, std:
     for (std::size_t i = 0; i < n; ++i) sorted[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
   }
   const double r2max = radius * radius;
-  // Visits the candidates of i in the 27 surrounding cells.
-  auto visit = [&](std::size_t i, auto&& f) {
+  const long reach = kCellsPerRadius;
+  // Appends the neighbours of i in the surrounding cells to `out`, sorted by index.
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& out) {
+    const std::size_t first = out.size();
     const long cx = static_cast<long>(cell[i] % static_cast<std::size_t>(grid.dims[0]));
     const long cy = static_cast<long>((cell[i] / static_cast<std::size_t>(grid.dims[0])) %
                                       static_cast<std::size_t>(grid.dims[1]));
     const long cz = static_cast<long>(cell[i] / static_cast<std::size_t>(grid.dims[0] * grid.dims[1]));
-    for (long z = std::max(0L, cz - 1); z <= std::min(grid.dims[2] - 1, cz + 1); ++z)
-      for (long y = std::max(0L, cy - 1); y <= std::min(grid.dims[1] - 1, cy + 1); ++y) {
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i];
+    for (long z = std::max(0L, cz - reach); z <= std::min(grid.dims[2] - 1, cz + reach); ++z)
+      for (long y = std::max(0L, cy - reach); y <= std::min(grid.dims[1] - 1, cy + reach); ++y) {
         const std::size_t row = static_cast<std::size_t>((z * grid.dims[1] + y) * grid.dims[0]);
-        const std::size_t c0 = row + static_cast<std::size_t>(std::max(0L, cx - 1));
-        const std::size_t c1 = row + static_cast<std::size_t>(std::min(grid.dims[0] - 1, cx + 1));
+        const std::size_t c0 = row + static_cast<std::size_t>(std::max(0L, cx - reach));
+        const std::size_t c1 = row + static_cast<std::size_t>(std::min(grid.dims[0] - 1, cx + reach));
         for (std::size_t k = cell_start[c0]; k < cell_start[c1 + 1]; ++k) {
           const std::uint32_t j = sorted[k];
-          if (j == i) continue;
-          const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-          if (dx * dx + dy * dy + dz * dz < r2max) f(j);
+          const double dx = xi - p.x[j], dy = yi - p.y[j], dz = zi - p.z[j];
+          if (dx * dx + dy * dy + dz * dz < r2max && j != i) out.push_back(j);
         }
       }
+    if (!std::is_sorted(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()))
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   };
+  // One visit per particle: each thread lists a contiguous range of particles into its own
+  // buffer, and the buffers are then copied in order (the lists do not depend on the threads).
   offsets_.assign(m + 1, 0);
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < m; ++i) {
-    std::size_t c = 0;
-    visit(i, [&c](std::uint32_t) { ++c; });
-    offsets_[i + 1] = c;
+  std::vector<std::vector<std::uint32_t>> parts;
+#pragma omp parallel
+  {
+#pragma omp single
+    parts.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), threads = parts.size();
+    const std::size_t begin = m * t / threads, end = m * (t + 1) / threads;
+    std::vector<std::uint32_t>& mine = parts[t];
+    mine.reserve((end - begin) * 64);
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before = mine.size();
+      visit(i, mine);
+      offsets_[i + 1] = mine.size() - before;
+    }
   }
   for (std::size_t i = 0; i < m; ++i) offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[m]);
-#pragma omp parallel for schedule(dynamic, 1024)
-  for (std::size_t i = 0; i < m; ++i) {
-    std::size_t k = offsets_[i];
-    visit(i, [&](std::uint32_t j) { indices_[k++] = j; });
-    std::sort(indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]),
-              indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i + 1]));
+  std::size_t at = 0;
+  for (const std::vector<std::uint32_t>& part : parts) {
+    std::copy(part.begin(), part.end(), indices_.begin() + static_cast<std::ptrdiff_t>(at));
+    at += part.size();
   }
 }
 

@@ -31,6 +31,8 @@ std::vector<std::uint32_t> spatial_order(const PositionArrays& p, const CellGrid
 
 class NeighbourList {
  public:
+  /// The cell-list build's cells are radius / kCellsPerRadius wide.
+  static constexpr long kCellsPerRadius = 2;
   /// Cell-list build: only the 27 cells around each particle are searched. Lists for the
   /// first `rows` particles (all by default; a subdomain's owned ones), over all p.count.
   void build_cell_list(const PositionArrays& p, double radius, std::size_t rows = kAll);
