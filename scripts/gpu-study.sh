@@ -44,7 +44,8 @@ mkdir -p "$root/gpu-study" && cat "$logdir/summary.txt" >> "$root/gpu-study/summ
   cp "$logdir/build.log" "$root/gpu-study/" && logdir=$root/gpu-study
 cases=("$@")
 if [[ ${#cases[@]} -eq 0 ]]; then
-  mapfile -t cases < <("$py" -c "import yaml,sys; [print(c['name']) for c in yaml.safe_load(open(sys.argv[1]))['cases']]" "$study")
+  # The study's cases as run_study.py names them (a `matrix` expands each case into its variants).
+  mapfile -t cases < <("$py" -c "import sys; from validation.study import studyfile; [print(c.name) for c in studyfile.load_study(sys.argv[1]).cases]" "$study")
 fi
 for c in "${cases[@]}"; do
   if (( $(elapsed) > budget )); then log "$c: not started (budget of $budget s spent)"; continue; fi
