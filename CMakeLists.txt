@@ -17,6 +17,14 @@ set(SPH_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures of the GPU engine
 option(SPH_BUILD_TESTS "Build the tests" ON)
 option(SPH_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(SPH_BUILD_VALIDATION "Build the validation layer (theory models, run analysis)" ON)
+# Host code for this machine's instruction set (-march=native): about 10 % faster CPU engine on
+# the 2-core build machine, from fused multiply-adds (benchmarks/results/README.md, 2026-12-18),
+# but the binary then runs only on such processors and its float64 results differ in the last
+# bits from a portable build's. Off: the portable x86-64 baseline, the same bits everywhere.
+option(SPH_NATIVE_ARCH "Compile host C++ for the building machine's processor (-march=native)" OFF)
+if(SPH_NATIVE_ARCH)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
 
 include(cmake/warnings.cmake)
 
