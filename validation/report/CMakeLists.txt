@@ -4,6 +4,8 @@
 #   report_gaps   the report from synthetic run outputs with missing/failed runs (seconds)
 #   report_missing_inputs  the report from study/results.json alone, as committed: complete
 #                 runs whose time series and figures are absent are marked gaps (seconds)
+#   report_variants  a matrix study's report: each variant combination its own series and row,
+#                 and a study without a matrix unchanged (seconds)
 #   report_smoke  data/studies/smoke.yaml end to end: tiny CPU runs through the real sph and
 #                 sph-theory, analyze_run.py, the fit, the theory, then the report (about a
 #                 minute on 2 cores); skipped (77) when either executable is not built
@@ -27,6 +29,11 @@ add_test(NAME report_missing_inputs
          COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.report.tests.test_missing_inputs
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(report_missing_inputs PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "${_sph_report_env}")
+add_test(NAME report_variants
+         COMMAND "${SPH_ANALYSIS_PYTHON}" -B -m unittest -v validation.report.tests.test_variants
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(report_variants PROPERTIES LABELS unit TIMEOUT 300
                      ENVIRONMENT "${_sph_report_env}")
 
 if(TARGET sph AND TARGET sph_theory_cli)

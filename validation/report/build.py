@@ -37,8 +37,14 @@ def _status_cell(c):
     return H.gap_text(f"{st.get('state')}: {st.get('reason')}")
 
 
-def _gap_row(n, c, ncols):
-    return [H.esc(n), _status_cell(c)] + ["&ndash;"] * (ncols - 2)
+def _gap_row(n, c, ncols, variant=False):
+    lead = [H.esc(n)] + ([_variant_cell(c)] if variant else []) + [_status_cell(c)]
+    return lead + ["&ndash;"] * (ncols - len(lead))
+
+
+def _variant_cell(c):
+    """A matrix case's variant combination ('axis=name, ...'), for the variant column."""
+    return H.esc(F.variant_label(c)) or "&ndash;"
 
 
 def section_header(res):
@@ -50,7 +56,7 @@ def section_header(res):
     parts = [f"<h1>Validation report: {H.esc(s['name'])}</h1>"]
     if s.get("description"):
         parts.append(f"<p>{H.esc(s['description'])}</p>")
-    parts.append(H.table(["item", "value"], [
+    rows = [
         ["study file", f"<code>{H.esc(s['file'])}</code>"],
         ["output root", f"<code>{H.esc(s['output_root'])}</code>"],
         ["generated (UTC)", H.esc(s.get("generated_utc"))],
@@ -63,7 +69,16 @@ def section_header(res):
          else "the landing velocity v0 (as the paper's theory model)"],
         ["theory", "from a previous results.json (sph-theory not found)"
          if s.get("theory_from_cache") else H.esc(s.get("sph_theory") or "not available")],
-    ], table_id="study", left_cols=2))
+    ]
+    if F.has_variants(res):     # a matrix study: its axes and variants, as the cases have them
+        axes = {}
+        for c in res["cases"].values():
+            for a, v in (c.get("variant") or {}).items():
+                if v not in axes.setdefault(a, []):
+                    axes[a].append(v)
+        rows.append(["matrix variants", "; ".join(f"{H.esc(a)}: {H.esc(', '.join(v))}"
+                                                  for a, v in axes.items())])
+    parts.append(H.table(["item", "value"], rows, table_id="study", left_cols=2))
     if any(d > 0.0021 for d in dps):
         parts.append('<p class="warn">Some runs are coarser than the paper\'s dp = 2 mm: their '
                      "numbers are this model at that resolution, not a reproduction of the "
@@ -74,31 +89,39 @@ def section_header(res):
 def section_cases(res):
     heads = ["case", "status", "role", "scene", "v0 (m/s)", "m (kg)", "dp (mm)", "bed (m)",
              "end time (ms)"]
+    variants = F.has_variants(res)
+    if variants:
+        heads.insert(1, "variant")
     rows, cls = [], {}
     for k, (n, c) in enumerate(res["cases"].items()):
         i = c["inputs"]
-        rows.append([H.esc(n), _status_cell(c), H.esc(c["role"]), f"<code>{H.esc(c['scene'])}</code>",
+        rows.append([H.esc(n)] + ([_variant_cell(c)] if variants else []) +
+                    [_status_cell(c), H.esc(c["role"]), f"<code>{H.esc(c['scene'])}</code>",
                      H.num(i["velocity_m_s"], digits=2), H.num(i["mass_kg"], digits=2),
                      H.num(i["dp_m"], 1e3, 1), H.esc(" x ".join(f"{x:g}" for x in i["bed_size_m"])),
                      H.num(i["end_time_s"], 1e3, 1)])
         if not _complete(c):
             cls[k] = "gap"
     return ["<h2 id=\"sec-cases\">1. Cases and run status</h2>",
-            H.table(heads, rows, "cases", left_cols=4, row_classes=cls)]
+            H.table(heads, rows, "cases", left_cols=5 if variants else 4, row_classes=cls)]
 
 
 def section_case_table(res):
     heads = ["case", "status", "v0 (m/s)", "m (kg)", "peak axial force (N)", "t peak (ms)",
              "max depth H (mm)", "t max H (ms)", "max Z0 - Z (mm)", "final H (mm)",
              "final v_z (m/s)", "end (ms)"]
+    variants = F.has_variants(res)
+    if variants:
+        heads.insert(1, "variant")
     rows, cls = [], {}
     for k, (n, c) in enumerate(_cases(res, exclude_role="plate_sinkage")):
         if not _complete(c):
-            rows.append(_gap_row(n, c, len(heads)))
+            rows.append(_gap_row(n, c, len(heads), variants))
             cls[k] = "gap"
             continue
         r, i = c["row"], c["inputs"]
-        rows.append([H.esc(n), _status_cell(c), H.num(i["velocity_m_s"], digits=2),
+        rows.append([H.esc(n)] + ([_variant_cell(c)] if variants else []) +
+                    [_status_cell(c), H.num(i["velocity_m_s"], digits=2),
                      H.num(i["mass_kg"], digits=2), H.num(r["peak_axial_force_n"], digits=1),
                      H.num(r["peak_axial_force_time_s"], 1e3, 2),
                      H.num(r["max_penetration_depth_m"], 1e3, 2),
@@ -111,7 +134,8 @@ def section_case_table(res):
             "since release, which includes the 10 mm air gap. Peaks and their times are tracked "
             "every step by the run (summary.json); times from the release of the body.</p>")
     return ["<h2 id=\"sec-table\">2. Case table</h2>",
-            H.table(heads, rows, "case-table", left_cols=2, row_classes=cls), note]
+            H.table(heads, rows, "case-table", left_cols=3 if variants else 2, row_classes=cls),
+            note]
 
 
 def section_theory(res, figs, rdir):

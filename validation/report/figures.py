@@ -61,7 +61,52 @@ def _complete(res, name):
     return c.get("status", {}).get("state") == "complete" and c.get("row") is not None
 
 
+def variant_label(case):
+    """A matrix case's variant combination as 'axis=name, ...' (every axis, base variants
+    included, in the study file's order); '' for a case outside a matrix."""
+    v = (case or {}).get("variant") or {}
+    return ", ".join(f"{a}={n}" for a, n in v.items())
+
+
+def has_variants(res):
+    """Whether the study has a matrix: some case carries a non-empty variant."""
+    return any((c or {}).get("variant") for c in res["cases"].values())
+
+
+def _variant_index(res):
+    """{variant label: k}, in the order the combinations first appear among the cases: the
+    colour C{k} and marker of that combination in every figure."""
+    out = {}
+    for c in res["cases"].values():
+        out.setdefault(variant_label(c), len(out))
+    return out
+
+
+VARIANT_MARKERS = "osD^v<>ph*"
+BASE_STYLES = ("-", "--", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (8, 2)), (0, (3, 1, 1, 1)))
+SET_FILLS = ("full", "none", "top", "bottom", "left", "right")
+
+
+def _series_styles(res, names):
+    """{name: (colour, line style)} for a matrix study's curves: the colour is the variant
+    combination's, the line style the base case's (in the order of names)."""
+    vidx = _variant_index(res)
+    bases = {}
+    out = {}
+    for n in names:
+        c = res["cases"][n]
+        b = bases.setdefault(c.get("base_case") or n, len(bases))
+        out[n] = (f"C{vidx[variant_label(c)] % 10}", BASE_STYLES[b % len(BASE_STYLES)])
+    return out
+
+
+VARIANT_STYLE_NOTE = (" Each run is labelled by its case name (base case--variants): colour = "
+                      "the variant combination, line style = the base case.")
+
+
 def _label(res, name):
+    if has_variants(res):
+        return name
     i = res["cases"][name]["inputs"]
     return f"{i['velocity_m_s']:g} m/s, {i['mass_kg']:g} kg"
 
@@ -90,18 +135,24 @@ def histories(files, out_dir, group):
             notes.append(str(err))
     if not series:
         return _gap(key, caption, "; ".join(notes))
+    styles = {}
+    if has_variants(res):
+        styles = _series_styles(res, list(series))
+        caption += VARIANT_STYLE_NOTE
     fig, ax = plt.subplots(1, 2, constrained_layout=True, figsize=(12, 4.2))
     for n, (ts, body) in series.items():
         b = ts.body(body)
         t = b["time"] * 1e3
-        line, = ax[0].plot(t, b["axial_force"], lw=1, label=_label(res, n))
-        ax[1].plot(t, b["depth"] * 1e3, lw=1.3, color=line.get_color(), label=_label(res, n))
+        style = {"color": styles[n][0], "ls": styles[n][1]} if n in styles else {}
+        line, = ax[0].plot(t, b["axial_force"], lw=1, label=_label(res, n), **style)
+        ax[1].plot(t, b["depth"] * 1e3, lw=1.3, color=line.get_color(), label=_label(res, n),
+                   ls=style.get("ls", "-"))
         ax[1].plot(t, b["displacement"] * 1e3, lw=0.8, ls=":", color=line.get_color())
     ax[0].set(xlabel="time (ms)", ylabel="axial force (N)", title="(a) axial force")
     ax[1].set(xlabel="time (ms)", ylabel="depth (mm)", title="(b) penetration depth")
     for a in ax:
         a.grid(alpha=0.3)
-        a.legend(fontsize=8)
+        a.legend(fontsize=6 if styles else 8)
     missing = [n for n in names if n not in have]
     if missing:
         caption += " Missing runs (gaps): " + ", ".join(missing) + "."
@@ -139,7 +190,11 @@ def comparison(files, out_dir, vary):
         ax[0, 1].plot(x, [r["max_depth_m"] * 1e3 for r in rows], "k" + ls, lw=1,
                       label=f"theory, Bekker '{sname}'")
     markers = "osD^v<>"
-    for n in have:
+    if has_variants(res):
+        _comparison_points_by_variant(res, have, xkey, ax)
+        caption += (" SPH: one colour and marker per variant combination (legend of (a, b)); in "
+                    "(c, d) the fill tells the Bekker set (legend of (c, d)).")
+    for n in ([] if has_variants(res) else have):
         c = res["cases"][n]
         x = c["inputs"][xkey]
         row = c["row"]
@@ -154,8 +209,9 @@ def comparison(files, out_dir, vary):
                 if v is not None:
                     ax[1, j].plot(x, 100 * v, m, color=f"C{i + 1}",
                                   label=f"vs '{sname}'" if n == have[0] else None)
-    ax[0, 0].plot([], [], "o", color="C0", label="SPH")
-    ax[0, 1].plot([], [], "o", color="C0", label="SPH")
+    if not has_variants(res):
+        ax[0, 0].plot([], [], "o", color="C0", label="SPH")
+        ax[0, 1].plot([], [], "o", color="C0", label="SPH")
     ax[0, 0].set(ylabel="peak axial force (N)", title="(a) peak axial force")
     ax[0, 1].set(ylabel="max penetration depth (mm)", title="(b) maximum penetration depth")
     ax[1, 0].set(xlabel=xlabel, ylabel="(SPH - theory)/theory (%)", title="(c)")
@@ -168,12 +224,48 @@ def comparison(files, out_dir, vary):
         if a.get_legend_handles_labels()[0]:
             a.legend(fontsize=8)
     for a in ax[0]:
-        a.legend(fontsize=8)
+        a.legend(fontsize=7 if has_variants(res) else 8)
     missing = [n for n in names if n not in have]
     if missing:
         caption += " Missing runs (gaps): " + ", ".join(missing) + "."
     caption += " Grey band: +-15 % (the paper's stated agreement)."
     return Figure(key, _save(fig, os.path.join(out_dir, f"{key}.png")), caption)
+
+
+def _comparison_points_by_variant(res, have, xkey, ax):
+    """The SPH points of comparison() for a matrix study: one series (colour, marker, legend
+    entry: the variant label) per variant combination; in the relative-difference panels the
+    same colour and marker, the fill telling the Bekker set."""
+    vidx = _variant_index(res)
+
+    def style(k):
+        return {"color": f"C{k % 10}", "marker": VARIANT_MARKERS[k % len(VARIANT_MARKERS)],
+                "ls": "none"}
+    present = sorted({vidx[variant_label(res["cases"][n])] for n in have})
+    names = {k: vl for vl, k in vidx.items()}
+    for k in present:       # the legend: the combinations drawn, in the study's order
+        for a in ax[0]:
+            a.plot([], [], label=names[k] or "(no variant)", **style(k))
+    sets = {}
+    for n in have:
+        c = res["cases"][n]
+        style_n = style(vidx[variant_label(c)])
+        x = c["inputs"][xkey]
+        row = c["row"]
+        if row.get("peak_axial_force_n") is not None:
+            ax[0, 0].plot(x, row["peak_axial_force_n"], **style_n)
+        if row.get("max_penetration_depth_m") is not None:
+            ax[0, 1].plot(x, row["max_penetration_depth_m"] * 1e3, **style_n)
+        for sname, cmp_ in (c.get("comparison") or {}).items():
+            fill = SET_FILLS[sets.setdefault(sname, len(sets)) % len(SET_FILLS)]
+            for j, key in ((0, "rel_diff_peak_force"), (1, "rel_diff_max_depth")):
+                v = cmp_.get(key)
+                if v is not None:
+                    ax[1, j].plot(x, 100 * v, fillstyle=fill, **style_n)
+    for sname, i in sets.items():
+        for j in (0, 1):
+            ax[1, j].plot([], [], "o", color="k", ls="none",
+                          fillstyle=SET_FILLS[i % len(SET_FILLS)], label=f"vs '{sname}'")
 
 
 def plate_sinkage(files, out_dir):
@@ -496,18 +588,24 @@ def craters(files, out_dir, group):
             and ((res["cases"][n].get("crater") or {}).get("profile_z_m"))]
     if not have:
         return _gap(key, caption, "no crater.json with a profile in this group")
+    styles = {}
+    if has_variants(res):
+        styles = _series_styles(res, have)
+        caption += VARIANT_STYLE_NOTE
     fig, ax = plt.subplots(constrained_layout=True, figsize=(8, 4))
     for n in have:
         cr = res["cases"][n]["crater"]
         r = np.array(cr["profile_r_m"], dtype=float)
         z = np.array([np.nan if v is None else v for v in cr["profile_z_m"]], dtype=float)
         zs = cr.get("bed_surface_z_m") or 0.0
+        style = {"color": styles[n][0], "ls": styles[n][1]} if n in styles else {}
         ax.plot(np.concatenate([-r[::-1], r]) * 1e3,
-                np.concatenate([z[::-1], z]) * 1e3 - zs * 1e3, lw=1.2, label=_label(res, n))
+                np.concatenate([z[::-1], z]) * 1e3 - zs * 1e3, lw=1.2, label=_label(res, n),
+                **style)
     ax.set(xlabel="r (mm)", ylabel="z - z_s (mm)")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=6 if styles else 8)
     missing = [n for n in names if n not in have]
     if missing:
         caption += " Missing (gaps): " + ", ".join(missing) + "."
