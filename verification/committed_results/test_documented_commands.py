@@ -31,6 +31,12 @@ Covered (README that documents it; outputs redirected into a temporary folder):
       --output-root DIR: exit 0, nothing run
   - scripts/normalize-summary-paths.py --check on the committed run folders (read-only):
       exit 0 (their summary.json scene.file is relative to the run directory)
+  - python3 -m validation.analysis.treatment_table validation/results/model-form-cpu-dp10/treatments
+      (validation/MODEL-FORM.md §3, read-only): exit 0, and every row it prints is in that
+      section's table, so the document's table is the committed runs'
+  - python3 -m validation.study.bearing validation/results/bearing-cpu-dp10/runs/v0.05 ... v0.1
+      ... v0.025-partial (validation/MODEL-FORM.md §1, read-only): exit 0, and the pressure at
+      0.1 B and the Vesic and Terzaghi ratios MODEL-FORM quotes (131 kPa, 0.93, 1.23) are its own
 
 Not covered, and why:
   - run_study.py STUDY.yaml without --dry-run, make_report.py STUDY.yaml (data/studies/README.md,
@@ -188,6 +194,36 @@ class DocumentedCommands(unittest.TestCase):
                               os.path.join(self.convergence, "runs")])
         with open(os.path.join(REPO, CONVERGENCE, "analysis", "contact-onset.md")) as f:
             self.assertEqual(p.stdout, f.read())
+
+    # ------------------------------------------------------------ the model-form study (issue 17)
+    def test_treatment_table_is_the_documents_table(self):
+        p = self.run_command(["-m", "validation.analysis.treatment_table",
+                              os.path.join("validation", "results", "model-form-cpu-dp10", "treatments")])
+        with open(os.path.join(REPO, "validation", "MODEL-FORM.md"), encoding="utf-8") as f:
+            document = f.read()
+        rows = [line for line in p.stdout.splitlines() if line.startswith("| `")]
+        self.assertGreaterEqual(len(rows), 21)  # seven cases under three treatments at least
+        for row in rows:
+            self.assertIn(row, document)
+
+    def test_bearing_from_committed_outputs(self):
+        runs = os.path.join("validation", "results", "bearing-cpu-dp10", "runs")
+        p = self.run_command(["-m", "validation.study.bearing", os.path.join(runs, "v0.05"),
+                              os.path.join(runs, "v0.1"), os.path.join(runs, "v0.025-partial")])
+        first = p.stdout.split("### ")[1]  # the 0.05 m/s plate
+        self.assertIn("bearing-quasistatic-dp10-v0.05", first)
+        def number(pattern):
+            m = re.search(pattern, first)
+            self.assertIsNotNone(m, pattern)
+            return float(m.group(1))
+
+        self.assertEqual(round(number(r"measured p at s = 0\.1 B [^|]*\| ([0-9.]+) \|")), 131)
+        self.assertEqual(round(number(r"\| Vesic, embedded D = [0-9.]+ mm \| [0-9.]+ \| ([0-9.]+)"), 2), 0.93)
+        self.assertEqual(round(number(r"\| Terzaghi, embedded D = [0-9.]+ mm \| [0-9.]+ \| ([0-9.]+)"), 2), 1.23)
+        with open(os.path.join(REPO, "validation", "MODEL-FORM.md"), encoding="utf-8") as f:
+            document = f.read()
+        for quoted in ("131 kPa", "0.93", "1.23"):
+            self.assertIn(quoted, document)
 
     def test_committed_summaries_name_their_scene_relative_to_the_run(self):
         # on the committed folders themselves (--check changes nothing): the relative paths
