@@ -24,13 +24,12 @@
 #   /usr/bin/python3 validation/study/run_study.py data/studies/model-form-cpu.yaml --only case2-v4-m1.5--adami
 #   /usr/bin/python3 validation/report/make_report.py data/studies/model-form-cpu.yaml
 #
-# Expected cost (CPU engine, 2 cores, 45 279 soil particles computed, 2.24e5 particle-steps/s):
-# case 2 with constitutive points stops at 24.8 ms after 454 steps in 92 s (README.md, the
-# default run); the slow cases 1 and 5-7 (2 m/s, heavier pads) take longer to rebound or come to
-# rest, up to the 0.15 s end (about 2 700 steps, 10 min) where neither stop comes; the 50 ms of
-# settling add about 900 steps (3 min) to each stress-zero run. Estimate: 2-5 min a run, 1.5-3 h
-# for the 32 runs on 2 cores (not measured; the other treatments' cost per step is about the
-# same), plus about 20 s of analysis a run.
+# Cost (CPU engine, 2 cores, 45 279 particles computed): measured with the gather pair loop
+# (2.24e5 particle-steps/s, before commit 7fdb154): case 2 with constitutive points stops at
+# 24.8 ms after 454 steps in 92 s (56 s with the symmetric pair loop, 3.68e5, README.md); every
+# run of cases 1-7 stopped early (free flight, 22-39 ms; mirror 67 and 122 ms), and cases 3, 5
+# and 6 under three treatments took 1.8-3.7 min a run (9 runs in 22 min, 2026-12-18, with other
+# work on the machine); the 50 ms of settling add about 900 steps to each stress-zero run.
 name: model-form-cpu
 description: >-
   Issue 17's model-form study on the CPU: the seven Table 3 footpad cases at dp = 10 mm in a
