@@ -85,8 +85,7 @@ void CpuEngine::pass_velocity_gradient(double dt) {
             accumulate_velocity_gradient(acc[j].velocity_gradient, acc[j].density_rate, ri.mass, ri.density, -v_ij,
                                          -grad_w);
         });
-        acc[i].velocity_gradient += own.velocity_gradient;
-        acc[i].density_rate += own.density_rate;
+        acc[i] += own;
       });
       ordered_block_sums(owned, 2, false, block_partials_, sums, [&](std::size_t first, std::size_t last, double* out) {
         for (std::size_t i = first; i < last; ++i) update(i, acc[i].velocity_gradient, acc[i].density_rate, out);
@@ -159,10 +158,15 @@ void CpuEngine::pass_momentum() {
       r.tensile = rxx_[k] != 0.0 || ryy_[k] != 0.0 || rzz_[k] != 0.0 || rxy_[k] != 0.0 || ryz_[k] != 0.0 ||
                   rxz_[k] != 0.0;
     }
+    auto skipped = [&](const MomentumRecord& r) { return r.kind == static_cast<std::uint8_t>(ParticleKind::wall) && !walls; };
     // a_i from its sums: gravity on soil (bodies get M g in their own equation of motion), and
-    // the shares of the step's reductions.
+    // the shares of the step's reductions; a = 0 for walls when their reactions are not tracked.
     auto finish = [&](std::size_t i, MomentumSum sum, double* out) {
       const MomentumRecord& ri = records[i];
+      if (skipped(ri)) {
+        ax_[i] = ay_[i] = az_[i] = 0.0;
+        return;
+      }
       const PairSide side_i{ri.kind, ri.body_id};
       if (side_i.is(ParticleKind::soil)) sum.acceleration.z -= g;
       const Vec3<double>& acc = sum.acceleration;
@@ -179,7 +183,6 @@ void CpuEngine::pass_momentum() {
         parts[2] += ri.mass * sum.repulsion.z;
       }
     };
-    auto skipped = [&](const MomentumRecord& r) { return r.kind == static_cast<std::uint8_t>(ParticleKind::wall) && !walls; };
     if (symmetric_pairs()) {
       // Each pair once (pair_schedule.hpp): j's terms are i's with the masses swapped and gradW
       // negated (MomentumPairShared, pair_terms.hpp), exactly what a gather over j's neighbours adds.
@@ -222,7 +225,7 @@ void CpuEngine::pass_momentum() {
           if (to_j) {
             MomentumSum& sj = acc[j];
             sj.acceleration += -(ri.mass * bracket_grad_w);
-            sj.viscous += -((-ri.mass * pair.viscosity) * grad_w);
+            sj.viscous += (ri.mass * pair.viscosity) * grad_w;
             if (tensile) sj.artificial_stress += -((ri.mass * pair.artificial_stress_factor) * r_grad_w);
             if (repulsion) {
               const Vec3<double> extra = Boundary::extra_acceleration(side_j, side_i, -x_ij, r, rj.mass, ri.mass, prm);
@@ -231,21 +234,11 @@ void CpuEngine::pass_momentum() {
             }
           }
         });
-        MomentumSum& si = acc[i];
-        si.acceleration += own.acceleration;
-        si.viscous += own.viscous;
-        si.artificial_stress += own.artificial_stress;
-        si.repulsion += own.repulsion;
+        acc[i] += own;
       });
       ordered_block_sums(owned, totals.size(), false, block_partials_, totals.data(),
                          [&](std::size_t first, std::size_t last, double* out) {
-                           for (std::size_t i = first; i < last; ++i) {
-                             if (skipped(records[i])) {
-                               ax_[i] = ay_[i] = az_[i] = 0.0;
-                               continue;
-                             }
-                             finish(i, acc[i], out);
-                           }
+                           for (std::size_t i = first; i < last; ++i) finish(i, acc[i], out);
                          });
     } else {
       ordered_block_sums(owned, totals.size(), true, block_partials_, totals.data(),
@@ -253,11 +246,11 @@ void CpuEngine::pass_momentum() {
         for (std::size_t i = first; i < last; ++i) {
           const MomentumRecord& ri = records[i];
           const PairSide side_i{ri.kind, ri.body_id};
-          if (skipped(ri)) {
-            ax_[i] = ay_[i] = az_[i] = 0.0;
+          MomentumSum sum;
+          if (skipped(ri)) {  // no pair terms: finish() sets a = 0
+            finish(i, sum, out);
             continue;
           }
-          MomentumSum sum;
           for (const std::uint32_t* it = neighbours_.begin(i); it != neighbours_.end(i); ++it) {
             const MomentumRecord& rj = records[*it];
             const PairSide side_j{rj.kind, rj.body_id};

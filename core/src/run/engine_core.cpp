@@ -101,10 +101,10 @@ BodyDiagnostics EngineCore::whole_body(BodyDiagnostics d) const {
   // The loads on the computed share, as the whole body's (symmetry.hpp); its motion is the
   // whole body's already.
   d.force = whole_domain_vector(d.force, planes_);
-  // Axial parts scale as F_z does (the z component of a vector: symmetry.hpp).
-  const auto whole_z = [&](double z) { return whole_domain_vector(Vec3<double>{0.0, 0.0, z}, planes_).z; };
+  // Axial parts scale as F_z does: a vector's z component adds up over the planes (symmetry.hpp).
+  const double f = planes_.domain_factor();
   AxialForceParts& parts = d.axial_force_parts;
-  parts = {whole_z(parts.viscosity), whole_z(parts.artificial_stress), whole_z(parts.repulsion)};
+  parts = {f * parts.viscosity, f * parts.artificial_stress, f * parts.repulsion};
   d.torque = whole_domain_axial(d.torque, planes_);
   return d;
 }

@@ -91,11 +91,23 @@ struct MomentumRecord {
 struct VelocityGradientSum {
   Mat3<double> velocity_gradient;
   double density_rate = 0;
+  VelocityGradientSum& operator+=(const VelocityGradientSum& o) {
+    velocity_gradient += o.velocity_gradient;
+    density_rate += o.density_rate;
+    return *this;
+  }
 };
 
 /// Pass B's sums of one particle: dv/dt and its viscous, artificial-stress and repulsion parts.
 struct MomentumSum {
   Vec3<double> acceleration{}, viscous{}, artificial_stress{}, repulsion{};
+  MomentumSum& operator+=(const MomentumSum& o) {
+    acceleration += o.acceleration;
+    viscous += o.viscous;
+    artificial_stress += o.artificial_stress;
+    repulsion += o.repulsion;
+    return *this;
+  }
 };
 
 class CpuEngine final : public Engine {
